@@ -25,7 +25,12 @@ __all__ = [
     "RPM_TO_RAD_S",
     "FIGURE5_VARIANTS",
     "variant_spec",
+    "spec_with_sets",
     "table4_rows",
+    "rms_to_table4",
+    "TABLE3_RANGES",
+    "VARIANT_A_SETS",
+    "scaled_sets",
 ]
 
 #: Table 4's input (degrees), in the spec's input order (dtheta, dphi).
@@ -56,6 +61,16 @@ RPM_TO_RAD_S = 2 * math.pi / 60
 
 _NAMES = ("NL", "NM", "NS", "Z", "PS", "PM", "PL")
 _OUT_SCALE = 1050 / 30  # rpm per degree: output sets = input sets scaled to +-1050
+#: Table 3: each set's crisp range, degrees (Z is given as the single value 0).
+TABLE3_RANGES = {
+    "NL": (-30.0, -20.0),
+    "NM": (-25.0, -5.0),
+    "NS": (-10.0, 0.0),
+    "Z": (0.0, 0.0),
+    "PS": (0.0, 10.0),
+    "PM": (5.0, 25.0),
+    "PL": (20.0, 30.0),
+}
 
 _A = (
     ("trapezoid", -30, -30, -25, -20),
@@ -68,14 +83,22 @@ _A = (
 )
 
 
+#: Variant A (the built-in spec's input sets), NL..PL as (shape, params...).
+VARIANT_A_SETS = _A
+
+
+def scaled_sets(defs, k=_OUT_SCALE):
+    """Input sets (degrees) scaled to output sets (rpm): Figure 5 serves both phases."""
+    return tuple((d[0], *(v * k for v in d[1:])) for d in defs)
+
+
 def _with(defs, index, new):
     out = list(defs)
     out[index] = new
     return tuple(out)
 
 
-def _scaled(defs, k=_OUT_SCALE):
-    return tuple((d[0], *(v * k for v in d[1:])) for d in defs)
+_scaled = scaled_sets
 
 
 _NO_SHOULDERS = _with(_with(_A, 0, ("triangle", -30, -25, -20)), 6, ("triangle", 20, 25, 30))
@@ -150,9 +173,8 @@ def _sets(defs) -> tuple[FuzzySet, ...]:
     )
 
 
-def variant_spec(base: FisSpec, name: str) -> FisSpec:
-    """``base`` (the paper spec) with the sets of Figure-5 variant ``name``."""
-    _, ins, outs = FIGURE5_VARIANTS[name]
+def spec_with_sets(base: FisSpec, name: str, ins, outs) -> FisSpec:
+    """``base`` (the paper spec) with input sets ``ins`` and output sets ``outs`` (NL..PL)."""
     return dataclasses.replace(
         base,
         name=f"{base.name}-figure5-{name}",
@@ -160,6 +182,18 @@ def variant_spec(base: FisSpec, name: str) -> FisSpec:
         outputs=tuple(dataclasses.replace(v, sets=_sets(outs)) for v in base.outputs),
         source=f"{base.source}#figure5-{name}",
     )
+
+
+def variant_spec(base: FisSpec, name: str) -> FisSpec:
+    """``base`` (the paper spec) with the sets of Figure-5 variant ``name``."""
+    _, ins, outs = FIGURE5_VARIANTS[name]
+    return spec_with_sets(base, name, ins, outs)
+
+
+def rms_to_table4(spec: FisSpec) -> float:
+    """Root-mean-square difference (rpm) from Table 4 over the eight outputs."""
+    got = table4_rows(spec)
+    return math.sqrt(sum((e - p) ** 2 for _, p, e in got) / len(got))
 
 
 def table4_rows(spec: FisSpec) -> list[tuple[str, float, float]]:

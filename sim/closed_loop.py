@@ -37,11 +37,14 @@ __all__ = [
     "run_closed_loop",
     "metrics",
     "settling_time",
+    "band_2pct_deg",
 ]
 
 DISTURBANCES = ("step", "arm", "slosh")
 #: Settling band of the issue: |angle| < 0.1° and staying there.
 SETTLE_BAND_DEG = 0.1
+#: The standard settling band, per axis: 2 % of the disturbance's size on that axis.
+SETTLE_FRACTION = 0.02
 
 
 @dataclass(frozen=True)
@@ -296,8 +299,41 @@ def settling_time(t_s, angle_abs_deg, *, onset_s=0.0, band_deg=SETTLE_BAND_DEG):
     return out
 
 
+def band_2pct_deg(trace: Trace) -> tuple[np.ndarray, np.ndarray]:
+    """Per-axis 2 % bands (theta, phi), degrees, each (batch,).
+
+    Step: 2 % of that axis's initial error (the step size: 3.2° -> 0.064° on theta,
+    1.7° -> 0.034° on phi). ``arm`` / ``slosh`` (no initial error): 2 % of that axis's
+    peak |angle| after the onset in the same run (up to divergence).
+    """
+    bands = []
+    for series in (trace.theta_deg, trace.phi_deg):
+        if trace.disturbance == "step":
+            size = np.abs(series[0])
+        else:
+            after = np.abs(series[trace.t_s >= trace.onset_s])
+            with np.errstate(invalid="ignore"):
+                size = np.where(np.all(np.isnan(after), axis=0), np.nan, np.nanmax(after, axis=0))
+        bands.append(SETTLE_FRACTION * size)
+    return bands[0], bands[1]
+
+
+def _settling_per_band(t_s, angle_abs_deg, band_deg, onset_s) -> np.ndarray:
+    """:func:`settling_time` with one band per batch entry (band 0 or NaN: never settles)."""
+    out = np.full(angle_abs_deg.shape[1], np.nan)
+    for b, band in enumerate(band_deg):
+        if band > 0:
+            col = angle_abs_deg[:, b : b + 1]
+            out[b] = settling_time(t_s, col, onset_s=onset_s, band_deg=band)[0]
+    return out
+
+
 def metrics(trace: Trace) -> dict[str, np.ndarray]:
     """``settling_s`` (NaN = not settled), ``overshoot_deg`` and ``peak_drpm`` per batch entry.
+
+    ``settling_2pct_theta_s`` / ``settling_2pct_phi_s``: the same criterion per axis with
+    the standard 2 % band of :func:`band_2pct_deg` (``band_2pct_theta_deg``,
+    ``band_2pct_phi_deg``) instead of 0.1°.
 
     A diverged run (|angle| > ``diverged_deg``, stopped there) gets the values up to that
     point and ``settling_s`` NaN; ``diverged_s`` is when it left (NaN if it never did).
@@ -318,7 +354,22 @@ def metrics(trace: Trace) -> dict[str, np.ndarray]:
     peak = np.nanmax(np.abs(trace.drpm), axis=(0, 2))
     dead = np.isnan(worst)
     diverged = np.where(dead.any(axis=0), trace.t_s[np.argmax(dead, axis=0)], np.nan)
-    return {"settling_s": settle, "overshoot_deg": over, "peak_drpm": peak, "diverged_s": diverged}
+    band_theta, band_phi = band_2pct_deg(trace)
+    onset = trace.onset_s
+    return {
+        "settling_s": settle,
+        "overshoot_deg": over,
+        "peak_drpm": peak,
+        "diverged_s": diverged,
+        "settling_2pct_theta_s": _settling_per_band(
+            trace.t_s, np.abs(trace.theta_deg), band_theta, onset
+        ),
+        "settling_2pct_phi_s": _settling_per_band(
+            trace.t_s, np.abs(trace.phi_deg), band_phi, onset
+        ),
+        "band_2pct_theta_deg": band_theta,
+        "band_2pct_phi_deg": band_phi,
+    }
 
 
 def run_closed_loop(controller, cfg: ClosedLoopConfig, disturbance: str, *, seed=0, batch=1):

@@ -8,7 +8,7 @@ at ≤ 12 rad/s².
 
 Fuzzy spec inputs are fed by name (:data:`INPUT_SIGNALS`): ``dtheta``/``dphi`` are the
 paper's errors (equations 3, 4, references 0), ``s_theta``/``s_phi`` the damped
-errors ``G_e · (e - T_d · rate)`` of the ``paper-rate`` variant (``T_d`` =
+errors ``G_e · (e + T_d · ė) = G_e · (e - T_d · rate)`` of the ``paper-rate`` variant (``T_d`` =
 ``rate_gain_s``, ``G_e`` = ``input_gain``, the input scaling factor of a fuzzy PD),
 ``dtheta_rate``/``dphi_rate`` the rate errors in deg/s.
 """
@@ -27,6 +27,7 @@ __all__ = [
     "INPUT_SIGNALS",
     "PidGains",
     "PID_PAPER_TUNED",
+    "PD_STEP_TUNED",
     "PidController",
     "FuzzyFloatController",
     "FuzzyFixedController",
@@ -101,29 +102,58 @@ class PidGains:
     kd_rpm_s_deg: float
 
 
-#: Gains from ``python -m sim.closed_loop_tune`` (grid search, see that module); the
-#: values are pasted here so a run does not re-tune.
+#: Gains from ``python -m sim.closed_loop_tune pid`` (grid search on step + arm, with the
+#: anti-windup of :class:`PidController`); pasted here so a run does not re-tune.
 PID_PAPER_TUNED = PidGains(
-    kp_rpm_deg=20.918123244092463, ki_rpm_deg_s=40.0, kd_rpm_s_deg=10.45906162204623
+    kp_rpm_deg=20.918123244092463, ki_rpm_deg_s=40.0, kd_rpm_s_deg=5.34821782309526
+)
+#: Gains from ``python -m sim.closed_loop_tune --step-only pid``: on the step alone the
+#: search sets Ki = 0, a PD (tuned like ``paper-rate``, the like-for-like baseline).
+PD_STEP_TUNED = PidGains(
+    kp_rpm_deg=14.958253879364296, ki_rpm_deg_s=0.0, kd_rpm_s_deg=5.34821782309526
 )
 
 
 class PidController:
     """Discrete PID per axis, derivative on the measured rate, lever-arm mixer.
 
-    Integrator clamp (anti-windup): the integral term alone never exceeds ±1050 rpm.
+    Anti-windup by conditional integration: the controller keeps a model of the
+    actuator it drives (each rotor's change clipped to ±``limit_rpm`` and slewed at
+    most ``accel_rad_s2`` per control period: the plant's limits without its lag), and
+    an axis does not integrate while the modelled rotors fall short of its command in
+    the direction of its error (integrating would only drive it further into
+    saturation). Here the slew limit is what saturates: the step's commands stay far
+    below ±1050 rpm. The integral term is also clamped to ±``limit_rpm``.
     """
 
     name = "pid"
 
-    def __init__(self, gains: PidGains = PID_PAPER_TUNED, *, limit_rpm: float = 1050.0):
+    def __init__(
+        self,
+        gains: PidGains = PID_PAPER_TUNED,
+        *,
+        limit_rpm: float = 1050.0,
+        accel_rad_s2: float = 12.0,
+        anti_windup: bool = True,
+    ):
         self.gains = gains
         self.limit = limit_rpm
+        self.accel_rpm_s = accel_rad_s2 * 60.0 / (2.0 * np.pi)
+        self.anti_windup = anti_windup
         self.mix = mixer_matrix()
+        self.unmix = np.linalg.pinv(self.mix.T)  # (8, 2): rotor changes -> axis commands
 
     def reset(self, *, batch: int, period_s: float):
         self.integral = np.zeros((batch, 2))
+        self.rotors_rpm = np.zeros((batch, 8))  # the actuator model's rotor changes
+        self.integrating = np.zeros((batch, 2), dtype=bool)  # last step, per axis
         self.period = period_s
+
+    def _actuator(self, request_rpm: np.ndarray) -> np.ndarray:
+        """The modelled rotor changes after one period of following ``request_rpm``."""
+        target = np.clip(request_rpm, -self.limit, self.limit)
+        step = self.accel_rpm_s * self.period
+        return self.rotors_rpm + np.clip(target - self.rotors_rpm, -step, step)
 
     def __call__(self, m) -> np.ndarray:
         g = self.gains
@@ -131,11 +161,20 @@ class PidController:
         kp, ki, kd = col(g.kp_rpm_deg), col(g.ki_rpm_deg_s), col(g.kd_rpm_s_deg)
         e = np.stack([-m.phi_deg, -m.theta_deg], axis=1)
         rate = np.stack([m.p_deg_s, m.q_deg_s], axis=1)
-        self.integral = self.integral + e * self.period
         cap = self.limit / np.where(ki == 0, 1.0, np.abs(ki))
-        self.integral = np.where(ki == 0, 0.0, np.clip(self.integral, -cap, cap))
+        trial = np.where(ki == 0, 0.0, np.clip(self.integral + e * self.period, -cap, cap))
+        u = kp * e + ki * trial - kd * rate
+        integrate = np.ones_like(e, dtype=bool)
+        if self.anti_windup:
+            shortfall = u - self._actuator(u @ self.mix.T) @ self.unmix
+            saturated = np.abs(shortfall) > 1e-9 * self.limit
+            integrate = ~(saturated & (np.sign(shortfall) == np.sign(e)))
+        self.integrating = integrate
+        self.integral = np.where(integrate, trial, self.integral)
         u = kp * e + ki * self.integral - kd * rate
-        return u @ self.mix.T
+        dw = u @ self.mix.T
+        self.rotors_rpm = self._actuator(dw)
+        return dw
 
 
 class FuzzyFloatController:

@@ -19,7 +19,14 @@ import numpy as np
 from sim.closed_loop import SETTLE_BAND_DEG, Trace
 from sim.plant import ROTOR_NAMES
 
-__all__ = ["controller_run", "write_run", "plot_run", "json_metrics", "format_metrics"]
+__all__ = [
+    "JSON_KEYS",
+    "controller_run",
+    "write_run",
+    "plot_run",
+    "json_metrics",
+    "format_metrics",
+]
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
@@ -35,14 +42,16 @@ def controller_run(
     """Build the named controller and run it (``rtl`` goes through Verilator)."""
     from sim.closed_loop import run_closed_loop
     from sim.closed_loop_controllers import (
+        PD_STEP_TUNED,
         PID_PAPER_TUNED,
         FuzzyFixedController,
         FuzzyFloatController,
         PidController,
     )
 
-    if controller == "pid":
-        return run_closed_loop(PidController(PID_PAPER_TUNED), cfg, disturbance, seed=seed)
+    if controller in ("pid", "pd"):
+        gains = PID_PAPER_TUNED if controller == "pid" else PD_STEP_TUNED
+        return run_closed_loop(PidController(gains), cfg, disturbance, seed=seed)
     from golden.spec_loader import load_spec
 
     gains = {"rate_gain_s": cfg.rate_gain_s, "input_gain": cfg.input_gain}
@@ -65,28 +74,52 @@ def controller_run(
     raise ValueError(controller)
 
 
+#: Keys of ``--json`` and of ``metrics.json`` / ``summary.json``, in this order.
+JSON_KEYS = (
+    "settling_s",
+    "overshoot_deg",
+    "peak_drpm",
+    "diverged_s",
+    "settling_2pct_theta_s",
+    "settling_2pct_phi_s",
+    "band_2pct_theta_deg",
+    "band_2pct_phi_deg",
+)
+
+
 def json_metrics(met: dict) -> dict:
-    """The issue's three keys, NaN as null (not settled)."""
+    """:data:`JSON_KEYS` of the first batch entry, NaN as null (not settled / not diverged)."""
     out = {}
-    for key in ("settling_s", "overshoot_deg", "peak_drpm"):
+    for key in JSON_KEYS:
         v = float(np.asarray(met[key]).reshape(-1)[0])
         out[key] = None if math.isnan(v) else round(v, 6)
     return out
 
 
+def _seconds(v) -> str:
+    return "not settled" if v is None else f"{v:.3f} s"
+
+
 def format_metrics(met: dict, t_end_s: float) -> str:
     m = json_metrics(met)
-    div = float(np.asarray(met.get("diverged_s", [np.nan])).reshape(-1)[0])
+    div = m["diverged_s"]
     if m["settling_s"] is not None:
         settle = f"{m['settling_s']:.3f} s"
-    elif not math.isnan(div):
+    elif div is not None:
         settle = f"not settled: diverged (|angle| > limit) at {div:.3f} s"
     else:
         settle = f"not settled (|angle| >= {SETTLE_BAND_DEG}° at the end of {t_end_s:g} s)"
+    bands = ", ".join(
+        f"{axis} ±{m[f'band_2pct_{axis}_deg']:.4f}°"
+        for axis in ("theta", "phi")
+        if m[f"band_2pct_{axis}_deg"] is not None
+    )
+    two = ", ".join(f"{axis} {_seconds(m[f'settling_2pct_{axis}_s'])}" for axis in ("theta", "phi"))
     over = "n/a" if m["overshoot_deg"] is None else f"{m['overshoot_deg']:.3f}°"
     peak = "n/a" if m["peak_drpm"] is None else f"{m['peak_drpm']:.1f} rpm"
     return (
         f"settling time (|angle| < {SETTLE_BAND_DEG}° and staying): {settle}\n"
+        f"settling time (2 % band per axis: {bands}; staying): {two}\n"
         f"overshoot: {over}\npeak rotor-speed change: {peak}"
     )
 
@@ -169,8 +202,6 @@ def write_run(out_dir, tr: Trace, met: dict, *, title: str, info: dict) -> list[
     if raw is not None:
         files["controller_raw.csv"] = raw
     summary = {**info, **json_metrics(met)}
-    div = float(np.asarray(met.get("diverged_s", [np.nan])).reshape(-1)[0])
-    summary["diverged_s"] = None if math.isnan(div) else div
     files["metrics.json"] = (json.dumps(summary, indent=2) + "\n").encode()
     for name, data in files.items():
         _atomic_write(out / name, data)

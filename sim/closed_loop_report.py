@@ -27,7 +27,8 @@ PAPER_PID_S = 4.036
 
 #: (label, controller, spec, fixed config)
 ROWS = (
-    ("PID (grid-tuned)", "pid", None, None),
+    ("PID (tuned on step + arm)", "pid", None, None),
+    ("PD (tuned on step)", "pd", None, None),
     ("fuzzy float, paper", "fuzzy", "paper", None),
     ("fixed, paper, paper-q", "fixed", "paper", "paper-q"),
     ("RTL, paper, paper-q", "rtl", "paper", "paper-q"),
@@ -82,7 +83,6 @@ def build_report(cfg, out_dir, *, include_rtl: bool = True, seed: int = 0):
                     "t_end_s": cfg.t_end_s,
                 },
             )
-            div = float(met["diverged_s"][0])
             final = max(abs(float(tr.theta_deg[-1, 0])), abs(float(tr.phi_deg[-1, 0])))
             words = tr.controller_log.get("raw_rows")
             bit_exact = None
@@ -99,7 +99,6 @@ def build_report(cfg, out_dir, *, include_rtl: bool = True, seed: int = 0):
                     "fixed": fixed,
                     "disturbance": dist,
                     **json_metrics(met),
-                    "diverged_s": None if math.isnan(div) else div,
                     "final_abs_deg": None if math.isnan(final) else final,
                     "rtl_words_equal_fixed": bit_exact,
                 }
@@ -140,17 +139,22 @@ def build_report(cfg, out_dir, *, include_rtl: bool = True, seed: int = 0):
         "",
         f"Paper (section 3.3): fuzzy {PAPER_FUZZY_S} s, PID {PAPER_PID_S} s after the Table 4 "
         "step (Δθ = −3.2°, Δφ = 1.7°). Time for one rotor to slew Table 4's largest change "
-        f"(120 rpm = 12.552 rad/s) at 12 rad/s²: {table4_slew_time_s():.3f} s.",
+        f"(120 rpm = 12.552 rad/s) at 12 rad/s²: {table4_slew_time_s():.3f} s: a hypothesis "
+        "for where the 1.041 s comes from, not something the paper says.",
         "",
         f"Settling: max(|θ|, |φ|) < {SETTLE_BAND_DEG}° from then to the end of the "
         f"{cfg.t_end_s:g} s run (arm: measured from the start of the arm move). "
-        "'diverged' = |angle| passed the small-angle limit and the run was stopped.",
+        "'diverged' = |angle| passed the small-angle limit and the run was stopped. "
+        "Settling 2 %: the same per axis with the standard band, 2 % of the step on that "
+        "axis (θ 0.064°, φ 0.034°) or, for arm and slosh, 2 % of that axis's peak |angle| "
+        "in the same run.",
         "",
-        "| controller | disturbance | settling (s) | overshoot / peak (deg) | "
-        "peak Δrpm | final max(abs θ, abs φ) (deg) | RTL words = fixed words |",
-        "|---|---|---|---|---|---|---|",
-        f"| *paper: fuzzy (claimed)* | step | *{PAPER_FUZZY_S}* | — | *120* (Table 4) | — | |",
-        f"| *paper: PID (claimed)* | step | *{PAPER_PID_S}* | — | — | — | |",
+        "| controller | disturbance | settling 0.1° (s) | settling 2 % θ / φ (s) | "
+        "overshoot / peak (deg) | peak Δrpm | final max(abs θ, abs φ) (deg) | "
+        "RTL words = fixed words |",
+        "|---|---|---|---|---|---|---|---|",
+        f"| *paper: fuzzy (claimed)* | step | *{PAPER_FUZZY_S}* | — | — | *120* (Table 4) | — | |",
+        f"| *paper: PID (claimed)* | step | *{PAPER_PID_S}* | — | — | — | — | |",
     ]
     for r in results:
         if r["settling_s"] is not None:
@@ -161,11 +165,21 @@ def build_report(cfg, out_dir, *, include_rtl: bool = True, seed: int = 0):
             settle = "not settled"
         flag = r["rtl_words_equal_fixed"]
         same = "" if flag is None else ("yes, every step" if flag else "**NO**")
+        two = " / ".join(
+            "—" if r[k] is None else f"{r[k]:.3f}"
+            for k in ("settling_2pct_theta_s", "settling_2pct_phi_s")
+        )
         lines.append(
-            f"| {r['label']} | {r['disturbance']} | {settle} | {_fmt(r['overshoot_deg'])} | "
+            f"| {r['label']} | {r['disturbance']} | {settle} | {two} | "
+            f"{_fmt(r['overshoot_deg'])} | "
             f"{_fmt(r['peak_drpm'], digits=1)} | {_fmt(r['final_abs_deg'])} | {same} |"
         )
     lines += [
+        "",
+        "Like for like: *PD (tuned on step)* against *fuzzy float, paper-rate* on the step "
+        "(both tuned by the same grid search on the step's ITAE, neither with integral "
+        "action). The PID (integral with anti-windup, tuned on step + arm) has no fuzzy "
+        "counterpart: no fuzzy variant here has integral action.",
         "",
         "RTL words = fixed words: every raw input word, output word and flag of the RTL run "
         "equals the fixed-point run's at every control step (same config, same seed).",

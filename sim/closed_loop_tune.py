@@ -9,7 +9,8 @@ keep the point with the smallest sum of ITAE = ∫ t · (|theta| + |phi|) dt ove
 runs (the arm's steady torque is what asks for integral action). Settling time is
 reported afterwards, not optimised (it is a knife-edge criterion). Run with
 ``python -m sim.closed_loop_tune [pid|fuzzy-rate]``; the winners are pasted into
-:data:`sim.closed_loop_controllers.PID_PAPER_TUNED` and ``golden/specs/paper-rate.toml``.
+:data:`sim.closed_loop_controllers.PID_PAPER_TUNED` (``--step-only``: ``PD_STEP_TUNED``) and
+the closed-loop config defaults (``rate_gain_s``, ``input_gain``).
 """
 
 from __future__ import annotations
@@ -64,7 +65,7 @@ def tune_pid(cfg: ClosedLoopConfig | None = None, disturbances=("step", "arm")):
     cost, met = _cost(lambda: PidController(PidGains(kp, ki, kd)), cfg, kp.size, disturbances)
     best = int(np.argmin(cost))
     return PidGains(float(kp[best]), float(ki[best]), float(kd[best])), {
-        "itae_step_plus_arm": float(cost[best]),
+        "itae_sum": float(cost[best]),
         **{k: float(v[best]) for k, v in met.items()},
         "grid_points": int(kp.size),
     }
@@ -82,7 +83,7 @@ def tune_fuzzy_rate(spec, cfg: ClosedLoopConfig | None = None, disturbances=("st
     )
     best = int(np.argmin(cost))
     return (float(td[best]), float(ge[best])), {
-        "itae_step_plus_arm": float(cost[best]),
+        "itae_sum": float(cost[best]),
         **{k: float(v[best]) for k, v in met.items()},
         "grid_points": int(td.size),
     }

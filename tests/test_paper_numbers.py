@@ -43,10 +43,11 @@ def test_rotor_symmetry_of_table_2():
 
 
 def test_paper_command_prints_table_4(capsys):
-    assert main(["paper", "--variants"]) == 0
+    assert main(["paper", "--variants", "--budget", "100"]) == 0
     out = capsys.readouterr().out
     for name, value in TABLE4_RPM.items():
         line = next(line for line in out.splitlines() if line.startswith(name + " "))
         assert line.split()[1] == f"{value:g}"
     for key in FIGURE5_VARIANTS:
         assert any(line.startswith(f"{key} ") for line in out.splitlines())
+    assert "Best Table 3-consistent fit" in out and "a plausible reading of Table 3:" in out

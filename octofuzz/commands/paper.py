@@ -21,8 +21,18 @@ def register(tree) -> None:
     p.add_argument(
         "--variants",
         action="store_true",
-        help="also evaluate every Figure-5 interpretation tried (docs/paper.md)",
+        help="also evaluate every Figure-5 interpretation tried (docs/paper.md) and search "
+        "Table 3-consistent shapes for the best fit (differential evolution)",
     )
+    p.add_argument(
+        "--budget",
+        type=int,
+        default=2000,
+        metavar="N",
+        help="engine evaluations each of the two --variants searches may spend "
+        "(default 2000: about 1 min in all)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the --variants search")
     p.set_defaults(func=run)
 
 
@@ -89,4 +99,41 @@ def run(args) -> int:
         print(_table(vrows))
         for key, (what, _, _) in FIGURE5_VARIANTS.items():
             print(f"  {key}: {what}")
+        _print_fit(spec, args.budget, args.seed)
     return 0
+
+
+def _print_fit(spec, budget: int, seed: int) -> None:
+    from golden.errors import UserError
+    from golden.paper_fit import fit_table4
+
+    if budget < 1 or seed < 0:
+        bad = f"--budget {budget}" if budget < 1 else f"--seed {seed}"
+        raise UserError(f"{bad}: must be >= {1 if budget < 1 else 0}")
+    for gap_free in (False, True):
+        _print_one_fit(fit_table4(spec, budget=budget, seed=seed, gap_free=gap_free))
+
+
+def _print_one_fit(fit) -> None:
+    from golden.paper_fit import plausibility
+    from golden.paper_numbers import table4_rows
+
+    which = (
+        "with every input firing a rule and every set >= 1 deg wide"
+        if fit.gap_free
+        else "of any shape"
+    )
+    print(
+        f"\nBest Table 3-consistent fit {which} (differential evolution, "
+        f"{fit.evaluations} evaluations, seed {fit.seed}): rms diff {fit.rms_rpm:.1f} rpm"
+    )
+    var = fit.spec.inputs[0]
+    for name in ("NS", "Z", "PS"):
+        fs = var.sets[var.set_index(name)]
+        print(f"  {name} = {fs.shape}({', '.join(f'{v:.3f}' for v in fs.params)}) deg")
+    got = [f"{name} {e:.2f}" for name, _, e in table4_rows(fit.spec)]
+    print("  outputs (rpm): " + ", ".join(got))
+    ok, facts = plausibility(fit.spec)
+    print(f"  a plausible reading of Table 3: {'yes' if ok else 'no'}")
+    for fact in facts:
+        print(f"    {fact}")

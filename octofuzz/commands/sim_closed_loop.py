@@ -9,7 +9,7 @@ import sys
 
 __all__ = ["register"]
 
-CONTROLLERS = ("fuzzy", "fixed", "rtl", "pid")
+CONTROLLERS = ("fuzzy", "fixed", "rtl", "pid", "pd")
 DEFAULT_FIXED = {"fixed": "paper-q", "rtl": "paper-q"}
 
 
@@ -38,7 +38,7 @@ def _run_sim(args) -> int:
 
     cfg = _config(args)
     fixed = args.fixed or DEFAULT_FIXED.get(args.controller)
-    spec = args.spec if args.controller != "pid" else None
+    spec = args.spec if args.controller not in ("pid", "pd") else None
     tr = controller_run(
         args.controller, args.disturbance, spec=spec, fixed=fixed, cfg=cfg, seed=args.seed
     )
@@ -107,7 +107,8 @@ def register(tree) -> None:
         required=True,
         choices=CONTROLLERS,
         help="fuzzy: float reference; fixed: bit-accurate model; rtl: the core "
-        "under Verilator; pid: tuned PID baseline",
+        "under Verilator; pid: PID baseline (anti-windup) tuned on step + arm; "
+        "pd: the PD tuned on the step",
     )
     p.add_argument("--disturbance", required=True, choices=("step", "arm", "slosh"))
     p.add_argument(
@@ -125,7 +126,8 @@ def register(tree) -> None:
     p.add_argument(
         "--json",
         action="store_true",
-        help="print one JSON object: settling_s, overshoot_deg, peak_drpm",
+        help="print one JSON object: settling_s, overshoot_deg, peak_drpm, diverged_s, "
+        "settling_2pct_theta_s, settling_2pct_phi_s, band_2pct_theta_deg, band_2pct_phi_deg",
     )
     _common(p)
     p.set_defaults(func=_run_sim)
