@@ -68,7 +68,7 @@ def build_report(cfg, out_dir, *, include_rtl: bool = True, seed: int = 0):
         for dist in DISTURBANCES:
             tr = controller_run(ctrl, dist, spec=spec, fixed=fixed, cfg=cfg, seed=seed)
             met = metrics(tr)
-            slug = f"{ctrl}-{spec or 'pid'}-{fixed or 'float'}-{dist}".replace("/", "_")
+            slug = f"{ctrl}-{spec or ctrl}-{fixed or 'float'}-{dist}".replace("/", "_")
             write_run(
                 out / slug,
                 tr,

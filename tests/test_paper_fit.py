@@ -63,6 +63,12 @@ def test_parameter_corners_map_to_the_range_ends():
     assert sets["PS"][1:] == (0.0, 0.0, 10.0, 10.0)
 
 
+def test_exact_family_keeps_the_feet_at_the_range_ends():
+    sets = shapes_from(np.linspace(0.1, 0.9, 10), "exact")
+    assert sets[2][1] == -10.0 and sets[2][4] == 0.0
+    assert sets[4][1] == 0.0 and sets[4][4] == 10.0
+
+
 def test_plausibility_accepts_a_and_flags_a_gap(base):
     ok, facts = plausibility(variant_spec(base, "A"))
     assert ok and facts[0] == "every input in [-30, 30] deg fires a rule"

@@ -50,4 +50,4 @@ def test_paper_command_prints_table_4(capsys):
         assert line.split()[1] == f"{value:g}"
     for key in FIGURE5_VARIANTS:
         assert any(line.startswith(f"{key} ") for line in out.splitlines())
-    assert "Best Table 3-consistent fit" in out and "a plausible reading of Table 3:" in out
+    assert out.count("\nBest fit, ") == 2 and out.count("a plausible reading of Table 3:") == 2

@@ -110,21 +110,22 @@ def _print_fit(spec, budget: int, seed: int) -> None:
     if budget < 1 or seed < 0:
         bad = f"--budget {budget}" if budget < 1 else f"--seed {seed}"
         raise UserError(f"{bad}: must be >= {1 if budget < 1 else 0}")
-    for gap_free in (False, True):
-        _print_one_fit(fit_table4(spec, budget=budget, seed=seed, gap_free=gap_free))
+    for family in ("inside", "exact"):
+        _print_one_fit(fit_table4(spec, family=family, budget=budget, seed=seed))
+
+
+_FAMILY_TEXT = {
+    "inside": "every set's support inside its Table 3 range",
+    "exact": "Table 3's ranges are the supports (NS, PS feet at their range ends)",
+}
 
 
 def _print_one_fit(fit) -> None:
     from golden.paper_fit import plausibility
     from golden.paper_numbers import table4_rows
 
-    which = (
-        "with every input firing a rule and every set >= 1 deg wide"
-        if fit.gap_free
-        else "of any shape"
-    )
     print(
-        f"\nBest Table 3-consistent fit {which} (differential evolution, "
+        f"\nBest fit, {_FAMILY_TEXT[fit.family]} (differential evolution, "
         f"{fit.evaluations} evaluations, seed {fit.seed}): rms diff {fit.rms_rpm:.1f} rpm"
     )
     var = fit.spec.inputs[0]
