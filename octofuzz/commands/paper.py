@@ -30,7 +30,7 @@ def register(tree) -> None:
         default=2000,
         metavar="N",
         help="engine evaluations each of the two --variants searches may spend "
-        "(default 2000: about 1 min in all)",
+        "(default 2000: about 85 s of CPU for both)",
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the --variants search")
     p.set_defaults(func=run)
