@@ -241,3 +241,22 @@ def test_cli_bad_config_is_one_line_exit_2(capsys, tmp_path):
     )
     err = capsys.readouterr().err
     assert code == 2 and err.startswith("octofuzz: error: ") and err.count("\n") == 1
+
+
+def test_report_has_the_2pct_column_and_names_the_like_for_like_pair(tmp_path, monkeypatch):
+    import sim.closed_loop_report as report
+
+    rows = tuple(r for r in report.ROWS if r[1] in ("pid", "pd"))
+    monkeypatch.setattr(report, "ROWS", rows)
+    cfg = dataclasses.replace(ClosedLoopConfig(), t_end_s=1.5)
+    text, results = report.build_report(cfg, tmp_path, include_rtl=False)
+    assert "| settling 0.1° (s) | settling 2 % θ / φ (s) |" in text
+    assert "Like for like: *PD (tuned on step)* against *fuzzy float, paper-rate*" in text
+    assert "a hypothesis" in text
+    pd_step = next(r for r in results if r["controller"] == "pd" and r["disturbance"] == "step")
+    assert pd_step["band_2pct_theta_deg"] == pytest.approx(0.064)
+    line = next(ln for ln in text.splitlines() if ln.startswith("| PD (tuned on step) | step |"))
+    s = pd_step
+    assert f"| {s['settling_2pct_theta_s']:.3f} / {s['settling_2pct_phi_s']:.3f} |" in line
+    saved = json.loads((tmp_path / "summary.json").read_text())
+    assert {r["controller"] for r in saved} == {"pid", "pd"}
