@@ -62,6 +62,8 @@ def run(args) -> int:
     )
     from golden.spec_loader import load_spec
 
+    if args.variants:
+        _check_search_options(args.budget, args.seed)
     spec = load_spec(args.spec)
     if spec.input_names != ("dtheta", "dphi") or set(spec.output_names) != set(TABLE4_RPM):
         raise SpecError(
@@ -103,13 +105,22 @@ def run(args) -> int:
     return 0
 
 
-def _print_fit(spec, budget: int, seed: int) -> None:
+#: Largest --budget accepted: about 35 min of CPU per search.
+MAX_BUDGET = 100_000
+
+
+def _check_search_options(budget: int, seed: int) -> None:
     from golden.errors import UserError
+
+    if not 1 <= budget <= MAX_BUDGET:
+        raise UserError(f"--budget {budget}: must be between 1 and {MAX_BUDGET} evaluations")
+    if seed < 0:
+        raise UserError(f"--seed {seed}: must be >= 0")
+
+
+def _print_fit(spec, budget: int, seed: int) -> None:
     from golden.paper_fit import fit_table4
 
-    if budget < 1 or seed < 0:
-        bad = f"--budget {budget}" if budget < 1 else f"--seed {seed}"
-        raise UserError(f"{bad}: must be >= {1 if budget < 1 else 0}")
     for family in ("inside", "exact"):
         _print_one_fit(fit_table4(spec, family=family, budget=budget, seed=seed))
 
