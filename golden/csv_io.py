@@ -26,19 +26,29 @@ from golden.errors import InputDataError
 __all__ = ["read_columns", "format_columns", "write_columns"]
 
 
+def _cells(label: str, line_no: int, line: str) -> list[str]:
+    """One CSV line split into cells; a csv module error (a cell over its field limit, a NUL
+    byte) is an :class:`InputDataError` naming the line."""
+    try:
+        return next(csv.reader([line]), [])
+    except csv.Error as exc:
+        raise InputDataError(f"{label}: line {line_no}: not readable as CSV: {exc}") from None
+
+
 def _locate_bad_cell(label: str, lines: list[str], header: list[str], wanted: Sequence[str]):
     """Slow scan that names the first bad row and column (used only after a fast parse fails)."""
-    index = {name: header.index(name) for name in wanted}
+    position = {name: k for k, name in enumerate(header)}
+    index = {name: position[name] for name in wanted}
     row = 0
     for line_no, line in enumerate(lines[1:], start=2):
         if not line.strip():
             continue
         row += 1
-        cells = next(csv.reader([line]))
+        cells = _cells(label, line_no, line)
         if len(cells) != len(header):
             raise InputDataError(
                 f"{label}: row {row} (line {line_no}): has {len(cells)} cells, "
-                f"expected {len(header)} ({', '.join(header)})"
+                f"expected {len(header)} ({_listing(header)})"
             )
         for name in wanted:
             text = cells[index[name]].strip()
@@ -46,7 +56,8 @@ def _locate_bad_cell(label: str, lines: list[str], header: list[str], wanted: Se
                 value = float(text)
             except ValueError:
                 raise InputDataError(
-                    f"{label}: row {row} (line {line_no}), column {name}: {text!r} is not a number"
+                    f"{label}: row {row} (line {line_no}), column {name}: {text[:40]!r} "
+                    "is not a number"
                 ) from None
             if math.isnan(value):
                 raise InputDataError(f"{label}: row {row} (line {line_no}), column {name}: NaN")
@@ -55,6 +66,12 @@ def _locate_bad_cell(label: str, lines: list[str], header: list[str], wanted: Se
                     f"{label}: row {row} (line {line_no}), column {name}: infinite"
                 )
     return None
+
+
+def _listing(header: list[str], limit: int = 8) -> str:
+    """The header's names for a message, cut after ``limit``."""
+    shown = ", ".join(h[:40] for h in header[:limit])
+    return shown + (f", ... ({len(header)} columns)" if len(header) > limit else "")
 
 
 def read_columns(path: str | Path, names: Sequence[str]) -> np.ndarray:
@@ -69,19 +86,21 @@ def read_columns(path: str | Path, names: Sequence[str]) -> np.ndarray:
     lines = text.splitlines()
     if not lines or not lines[0].strip():
         raise InputDataError(f"{label}: line 1: empty header (expected {', '.join(names)})")
-    header = [h.strip() for h in next(csv.reader([lines[0]]))]
-    for name in names:
-        if name not in header:
-            raise InputDataError(
-                f"{label}: column {name}: missing from the header (header: {', '.join(header)})"
-            )
+    header = [h.strip() for h in _cells(label, 1, lines[0])]
+    position: dict[str, int] = {}
     for k, name in enumerate(header):
-        if name in header[:k]:
-            raise InputDataError(f"{label}: column {name}: appears twice in the header")
+        if name in position:
+            raise InputDataError(f"{label}: column {name[:40]}: appears twice in the header")
+        position[name] = k
+    for name in names:
+        if name not in position:
+            raise InputDataError(
+                f"{label}: column {name}: missing from the header (header: {_listing(header)})"
+            )
     body = [line for line in lines[1:] if line.strip()]
     if not body:
         return np.zeros((0, len(names)))
-    cols = [header.index(name) for name in names]
+    cols = [position[name] for name in names]
     try:
         data = np.loadtxt(
             io.StringIO("\n".join(body)),

@@ -29,11 +29,13 @@ singleton sets have no Mamdani ``.fis`` equivalent and are refused.
 
 from __future__ import annotations
 
+import math
 import re
 
 from golden.errors import SpecError
+from golden.names import clean_identifier
 from golden.spec import FisSpec, FuzzySet, Variable
-from golden.spec_loader import DEFAULT_RESOLUTION, spec_from_mapping
+from golden.spec_loader import DEFAULT_RESOLUTION, MAX_MAGNITUDE, spec_from_mapping
 from golden.spec_toml import spec_to_mapping
 
 __all__ = ["parse_fis", "dumps_fis"]
@@ -69,24 +71,33 @@ class _Lines:
 
 
 def _identifier(text: str) -> str:
-    name = re.sub(r"\W", "_", text.strip())
-    if not name or name[0].isdigit():
-        name = "_" + name
-    return name
+    return clean_identifier(text.strip())
 
 
-def _unquote(text: str) -> str:
+def _unquote(ctx: _Lines, line_no: int, text: str) -> str:
+    """``'text'`` -> ``text``; a value with an unbalanced quote is refused."""
     text = text.strip()
     if len(text) >= 2 and text[0] == text[-1] == "'":
-        return text[1:-1]
-    return text
+        inner = text[1:-1]
+    else:
+        inner = text
+    if "'" in inner:
+        raise ctx.fail(line_no, f"unterminated or stray quote in {text[:60]!r}")
+    return inner
 
 
 def _numbers(ctx: _Lines, line_no: int, text: str, what: str) -> list[float]:
     try:
-        return [float(v) for v in text.replace(",", " ").split()]
+        values = [float(v) for v in text.replace(",", " ").split()]
     except ValueError:
-        raise ctx.fail(line_no, f"{what}: {text.strip()!r} is not a list of numbers") from None
+        raise ctx.fail(line_no, f"{what}: {text.strip()[:60]!r} is not a list of numbers") from None
+    for v in values:
+        if not math.isfinite(v) or abs(v) > MAX_MAGNITUDE:
+            raise ctx.fail(
+                line_no,
+                f"{what}: {v:g} is not a finite number in [-{MAX_MAGNITUDE:g}, {MAX_MAGNITUDE:g}]",
+            )
+    return values
 
 
 def _sections(ctx: _Lines, text: str):
@@ -123,6 +134,9 @@ def _variable(ctx: _Lines, section: str, line_no: int, entries) -> tuple[dict, l
         raise ctx.fail(n, f"Range needs [lo hi], got {rng!r}")
     if not bounds[0] < bounds[1]:
         raise ctx.fail(n, f"empty or reversed Range {rng} (need lo < hi)")
+    from golden.spec_loader import _Ctx, check_span
+
+    check_span(_Ctx(ctx.label), f"line {n}: Range", *bounds)
     sets: dict[str, list] = {}
     mf_lines = []
     mfs = sorted(
@@ -161,7 +175,7 @@ def _variable(ctx: _Lines, section: str, line_no: int, entries) -> tuple[dict, l
     if not sets:
         raise ctx.fail(line_no, f"[{section}] has no MF lines")
     var = {
-        "name": _identifier(_unquote(keys["name"][1])),
+        "name": _identifier(_unquote(ctx, keys["name"][0], keys["name"][1])),
         "unit": "",
         "range": bounds,
         "sets": sets,
@@ -173,8 +187,17 @@ def _check_sets(ctx: _Lines, var: dict, mf_lines: list[int]) -> None:
     """Run the spec's set checks now, so an error names the .fis line."""
     from golden.spec_loader import _Ctx, _fuzzy_set  # shared validation, file-local labels
 
+    lo, hi = var["range"]
     for (name, value), n in zip(var["sets"].items(), mf_lines, strict=True):
-        _fuzzy_set(_Ctx(ctx.label), f"line {n}", name, value)
+        _fuzzy_set(_Ctx(ctx.label), f"line {n}", name, value, hi - lo)
+
+
+def _set_index(ctx: _Lines, line_no: int, text: str) -> int:
+    """A rule cell: a whole number (``2`` or ``2.0``); ``1.5`` is refused."""
+    value = float(text)
+    if not value.is_integer():
+        raise ctx.fail(line_no, f"rule: set index {text!r} is not a whole number")
+    return int(value)
 
 
 def _rule(ctx: _Lines, line_no: int, line: str, n_in: int, n_out: int, in_sets, out_sets):
@@ -190,11 +213,11 @@ def _rule(ctx: _Lines, line_no: int, line: str, n_in: int, n_out: int, in_sets, 
             f"expected {n_in} and {n_out}",
         )
     try:
-        ante_i = [int(float(v)) for v in ante]
-        cons_i = [int(float(v)) for v in cons]
+        ante_i = [_set_index(ctx, line_no, v) for v in ante]
+        cons_i = [_set_index(ctx, line_no, v) for v in cons]
         weight = float(match["weight"])
     except ValueError:
-        raise ctx.fail(line_no, f"rule: not numbers: {line!r}") from None
+        raise ctx.fail(line_no, f"rule: not numbers: {line[:80]!r}") from None
     if any(v < 0 for v in ante_i + cons_i):
         raise ctx.fail(line_no, "rule uses NOT (negative set index): not supported by the spec")
     if weight != 1.0:
@@ -238,7 +261,7 @@ def parse_fis(data: bytes, *, label: str, source: str = "", source_sha256: str =
     if "system" not in by_name:
         raise ctx.fail(1, "no [System] section (not a MATLAB .fis file?)")
     _, sys_line, sys_entries = by_name["system"]
-    system = {key.lower(): (n, _unquote(value)) for n, key, value in sys_entries}
+    system = {key.lower(): (n, _unquote(ctx, n, value)) for n, key, value in sys_entries}
     spelling = {key.lower(): key for _, key, _ in sys_entries}
     fis: dict = {
         "name": system.get("name", (sys_line, "fis"))[1] or "fis",
@@ -283,6 +306,11 @@ def parse_fis(data: bytes, *, label: str, source: str = "", source_sha256: str =
         _rule(ctx, n, line, len(inputs), len(outputs), in_sets, out_sets)
         for n, _, line in by_name["rules"][2]
     ]
+    if "numrules" in system and system["numrules"][1] != str(len(rows)):
+        raise ctx.fail(
+            system["numrules"][0],
+            f"NumRules={system['numrules'][1][:20]} but {len(rows)} rule lines follow [Rules]",
+        )
     doc = {
         "fis": fis,
         "inputs": inputs,

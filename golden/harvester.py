@@ -170,18 +170,38 @@ class HarvesterSpec:
         )
 
 
+#: Largest magnitude of a number in a harvester spec, and of a count (turns, packs, ...):
+#: the equations' products stay far inside float64.
+MAX_MAGNITUDE = 1e12
+MAX_COUNT = 10**9
+
+
 class _Reader:
     """Typed access to a parsed TOML table with ``FILE: FIELD: reason`` errors."""
 
     def __init__(self, data: dict[str, Any], label: str):
         self.data = data
         self.label = label
+        self.known: dict[str, list[str]] = {}  # section -> keys asked for
+
+    def refuse_unknown(self) -> None:
+        """Refuse a table or key no reader asked for (a misspelt key would be ignored)."""
+        for section, table in self.data.items():
+            if section not in self.known:
+                raise self._fail(section, f"unknown table (allowed: {', '.join(self.known)})")
+            for key in table:
+                if key not in self.known[section]:
+                    raise self._fail(
+                        f"{section}.{key}",
+                        f"unknown key (allowed: {', '.join(self.known[section])})",
+                    )
 
     def _fail(self, field: str, reason: str) -> SpecError:
         return SpecError(f"{self.label}: {field}: {reason}")
 
     def _raw(self, field: str, what: str, default: Any = ...) -> Any:
         section, key = field.split(".")
+        self.known.setdefault(section, []).append(key)
         table = self.data.get(section)
         if table is None:
             if default is not ...:
@@ -211,9 +231,14 @@ class _Reader:
             return None
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self._fail(field, f"expected a number ({what}), got {value!r}")
-        value = float(value)
+        try:
+            value = float(value)
+        except OverflowError:  # a TOML integer beyond float64
+            value = math.inf
         if not math.isfinite(value):
             raise self._fail(field, f"must be finite, got {value}")
+        if abs(value) > MAX_MAGNITUDE:
+            raise self._fail(field, f"must be <= {MAX_MAGNITUDE:g} ({what}), got {value:g}")
         if value < low or (value == low and not closed):
             bound = f">= {low:g}" if closed else f"> {low:g}"
             raise self._fail(field, f"must be {bound} ({what}), got {value:g}")
@@ -227,8 +252,8 @@ class _Reader:
             return None
         if isinstance(value, bool) or not isinstance(value, int):
             raise self._fail(field, f"expected a whole number ({what}), got {value!r}")
-        if value < 1:
-            raise self._fail(field, f"must be >= 1 ({what}), got {value}")
+        if not 1 <= value <= MAX_COUNT:
+            raise self._fail(field, f"must be in [1, {MAX_COUNT:g}] ({what}), got {value:.20g}")
         return value
 
     def text(
@@ -329,6 +354,7 @@ def load_harvester_spec(path_or_name: str | Path = "harvester-paper") -> Harvest
         paper_turns=r.integer("paper.turns", "turns of the paper's case", default=None),
         paper_flux_density_uT=r.number("paper.flux_density_uT", "uT", default=None),
     )
+    r.refuse_unknown()
     check_field_uT(
         spec.flux_density_uT, spec, label=f"{label}: field.flux_density_uT", error=SpecError
     )

@@ -35,6 +35,7 @@ import numpy as np
 from golden.defuzz import DEFUZZERS, centroid_weights, empty_rows
 from golden.fast_centroid import OutputPlan, plan_output
 from golden.membership import grid_memberships, membership, output_grid
+from golden.names import NO_RULE_FIRED, saturated_name
 from golden.spec import FisSpec
 
 __all__ = [
@@ -254,6 +255,6 @@ def evaluate_reference(spec: FisSpec, x, *, method: str = "auto") -> dict[str, n
     for j, name in enumerate(spec.output_names):
         cols[name] = result.outputs[:, j]
     for i, name in enumerate(spec.input_names):
-        cols[f"{name}_saturated"] = result.input_saturated[:, i].astype(np.int64)
-    cols["no_rule_fired"] = result.no_rule_fired.astype(np.int64)
+        cols[saturated_name(name)] = result.input_saturated[:, i].astype(np.int64)
+    cols[NO_RULE_FIRED] = result.no_rule_fired.astype(np.int64)
     return cols

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from golden.errors import SpecError
+from golden.names import check_variable_names
 from golden.spec import (
     AGGREGATION_METHODS,
     AND_METHODS,
@@ -34,6 +35,7 @@ __all__ = [
     "BUILTIN_DIR",
     "DEFAULT_RESOLUTION",
     "DONT_CARE",
+    "MAX_MAGNITUDE",
     "builtin_names",
     "resolve_spec_path",
     "load_spec",
@@ -48,6 +50,17 @@ DEFAULT_RESOLUTION = 2101
 #: Rule cell meaning "don't care" (input) or "no consequent" (output).
 DONT_CARE = "-"
 _MAX_RESOLUTION = 1_000_000
+#: Largest magnitude of any number in a spec (ranges and set parameters, the variable's
+#: unit): squares and products of two stay far inside float64 (no overflow to inf).
+MAX_MAGNITUDE = 1e12
+#: Smallest range width, relative to the range's largest end: the output grid of at most
+#: ``_MAX_RESOLUTION`` samples keeps distinct float64 points (1e6 * 2.2e-16 < 1e-9).
+MIN_RELATIVE_SPAN = 1e-9
+#: Smallest gaussian sigma / gbell width ``a``, relative to the range width (below it
+#: ``sigma**2`` can underflow to 0 and the membership at the mean be 0/0 = NaN).
+MIN_RELATIVE_WIDTH = 1e-9
+#: Largest gbell slope ``b`` (beyond it the bell is a step at float64 precision).
+MAX_GBELL_SLOPE = 1000.0
 _NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
@@ -132,9 +145,16 @@ def _check_keys(ctx: _Ctx, field: str, table: dict, allowed: tuple[str, ...], re
 def _number(ctx: _Ctx, field: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ctx.fail(field, f"expected a number, got {_type_name(value)} {value!r}")
-    result = float(value)
+    try:
+        result = float(value)
+    except OverflowError:  # a TOML integer beyond float64
+        result = math.inf
     if not math.isfinite(result):
-        raise ctx.fail(field, f"must be finite, got {value!r}")
+        raise ctx.fail(field, f"must be finite, got {value!r:.40}")
+    if abs(result) > MAX_MAGNITUDE:
+        raise ctx.fail(
+            field, f"{result:g} is outside [-{MAX_MAGNITUDE:g}, {MAX_MAGNITUDE:g}] (spec numbers)"
+        )
     return result
 
 
@@ -160,8 +180,22 @@ def _choice(ctx: _Ctx, field: str, value: Any, allowed: tuple[str, ...]) -> str:
     return text
 
 
-def _check_set_params(ctx: _Ctx, field: str, shape: str, p: tuple[float, ...]) -> None:
-    """Shape-specific ordering and positivity checks."""
+def _check_set_params(
+    ctx: _Ctx, field: str, shape: str, p: tuple[float, ...], span: float | None
+) -> None:
+    """Shape-specific ordering and positivity checks; widths at least ``MIN_RELATIVE_WIDTH``
+    of the variable's range width ``span`` (when known)."""
+    least = 0.0 if span is None else MIN_RELATIVE_WIDTH * span
+    if shape == "gaussian" and 0 < p[1] < least:
+        raise ctx.fail(
+            field, f"gaussian sigma {p[1]:g} is below {MIN_RELATIVE_WIDTH:g} of the range width"
+        )
+    if shape == "gbell" and 0 < p[0] < least:
+        raise ctx.fail(
+            field, f"gbell width a {p[0]:g} is below {MIN_RELATIVE_WIDTH:g} of the range width"
+        )
+    if shape == "gbell" and p[1] > MAX_GBELL_SLOPE:
+        raise ctx.fail(field, f"gbell slope b must be <= {MAX_GBELL_SLOPE:g}, got {p[1]:g}")
     if shape == "triangle":
         a, b, c = p
         if not a <= b <= c:
@@ -184,7 +218,7 @@ def _check_set_params(ctx: _Ctx, field: str, shape: str, p: tuple[float, ...]) -
             raise ctx.fail(field, f"gbell slope b must be > 0, got {p[1]:g}")
 
 
-def _fuzzy_set(ctx: _Ctx, field: str, name: str, value: Any) -> FuzzySet:
+def _fuzzy_set(ctx: _Ctx, field: str, name: str, value: Any, span: float | None = None) -> FuzzySet:
     if not isinstance(value, list) or not value:
         raise ctx.fail(field, f"expected [shape, params...], got {_type_name(value)} {value!r}")
     shape = _string(ctx, f"{field}[0]", value[0])
@@ -194,8 +228,18 @@ def _fuzzy_set(ctx: _Ctx, field: str, name: str, value: Any) -> FuzzySet:
     if len(value) - 1 != count:
         raise ctx.fail(field, f"{shape} takes {count} parameters, got {len(value) - 1}")
     params = tuple(_number(ctx, f"{field}[{i}]", v) for i, v in enumerate(value[1:], start=1))
-    _check_set_params(ctx, field, shape, params)
+    _check_set_params(ctx, field, shape, params, span)
     return FuzzySet(name=name, shape=shape, params=params)
+
+
+def check_span(ctx: _Ctx, field: str, lo: float, hi: float) -> None:
+    """Refuse a range too narrow for float64 sampling (``MIN_RELATIVE_SPAN``)."""
+    if hi - lo < MIN_RELATIVE_SPAN * max(abs(lo), abs(hi)):
+        raise ctx.fail(
+            field,
+            f"range [{lo:g}, {hi:g}] is narrower than {MIN_RELATIVE_SPAN:g} of its magnitude "
+            "(float64 cannot sample it)",
+        )
 
 
 def _variable(ctx: _Ctx, field: str, table: Any, is_output: bool) -> Variable:
@@ -212,6 +256,7 @@ def _variable(ctx: _Ctx, field: str, table: Any, is_output: bool) -> Variable:
     if not lo < hi:
         kind = "empty" if lo == hi else "reversed"
         raise ctx.fail(f"{field}.range", f"{kind} range [{lo:g}, {hi:g}] (need lo < hi)")
+    check_span(ctx, f"{field}.range", lo, hi)
     sets_table = table["sets"]
     if not isinstance(sets_table, dict):
         raise ctx.fail(
@@ -225,7 +270,7 @@ def _variable(ctx: _Ctx, field: str, table: Any, is_output: bool) -> Variable:
         sfield = f"{field}.sets.{set_name}"
         if set_name == DONT_CARE or not _NAME_RE.match(set_name):
             raise ctx.fail(sfield, f"{set_name!r} is not a valid set name")
-        fs = _fuzzy_set(ctx, sfield, set_name, value)
+        fs = _fuzzy_set(ctx, sfield, set_name, value, hi - lo)
         if is_output and fs.shape == "singleton" and not lo <= fs.params[0] <= hi:
             raise ctx.fail(
                 sfield, f"singleton {fs.params[0]:g} lies outside range [{lo:g}, {hi:g}]"
@@ -356,6 +401,11 @@ def spec_from_mapping(
                     f"duplicate variable name {var.name!r} (also {names[var.name]})",
                 )
             names[var.name] = f"{key}[{i}]"
+    check_variable_names(
+        label,
+        [(f"inputs[{i}].name", v.name, "input") for i, v in enumerate(inputs)]
+        + [(f"outputs[{i}].name", v.name, "output") for i, v in enumerate(outputs)],
+    )
     rules = _rules(ctx, doc["rules"], inputs, outputs)
     spec = FisSpec(
         name=name,

@@ -11,11 +11,11 @@ the first file is written; each file is written atomically.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from golden.errors import UserError
+from golden.names import clean_identifier
 
 __all__ = ["CoreBuild", "RtlBuild", "make_fuzzy_core", "build_rtl", "core_ports"]
 
@@ -43,7 +43,7 @@ class RtlBuild:
 
 
 def _module_name(text: str) -> str:
-    name = re.sub(r"[^A-Za-z0-9_]", "_", text).strip("_").lower()
+    name = clean_identifier(text).strip("_").lower()
     return f"octofuzz_{name}"
 
 

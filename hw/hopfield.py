@@ -34,6 +34,7 @@ from amaranth.lib.wiring import In, Out
 
 from golden.hopfield import TERNARY_CODE, hopfield_weights
 from golden.hopfield_spec import HopfieldSpec
+from golden.names import clean_identifier
 
 __all__ = ["HopfieldCore", "build_hopfield_core", "core_layouts", "core_name"]
 
@@ -77,7 +78,7 @@ def core_layouts(spec: HopfieldSpec) -> tuple[data.StructLayout, data.StructLayo
 
 def core_name(spec: HopfieldSpec) -> str:
     """Default module name for a spec: ``hopfield_paper`` for ``hopfield-paper``."""
-    base = "".join(c if c.isalnum() else "_" for c in spec.name.lower()).strip("_") or "net"
+    base = clean_identifier(spec.name.lower()).strip("_") or "net"
     return base if base.startswith("hopfield") else f"hopfield_{base}"
 
 

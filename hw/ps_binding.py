@@ -15,6 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from golden.errors import UserError
+from golden.names import clean_identifier
 from golden.vectors import WordLayout
 
 __all__ = [
@@ -26,7 +27,7 @@ __all__ = [
 
 
 def _c_name(text: str) -> str:
-    return "".join(ch if ch.isalnum() else "_" for ch in text).upper()
+    return clean_identifier(text).upper()
 
 
 def fuzzy_core_register_map(spec, config):

@@ -12,6 +12,8 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass
 
+from golden.names import clean_identifier
+
 __all__ = [
     "MAGIC",
     "Field",
@@ -86,7 +88,7 @@ def config_id(spec_sha256: str, config_sha256: str) -> int:
 
 
 def _c_name(text: str) -> str:
-    return "".join(ch if ch.isalnum() else "_" for ch in text).upper()
+    return clean_identifier(text).upper()
 
 
 def fuzzy_register_map(

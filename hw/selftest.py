@@ -29,6 +29,7 @@ from amaranth.lib import memory, wiring
 from amaranth.lib.wiring import In, Out
 
 from golden.errors import InputDataError
+from golden.names import clean_identifier
 from golden.vectors import MANIFEST, WordLayout, load_manifest, read_mem
 from hw.axil import axil_signature, render_sv_top
 from hw.emit import emit_sv, write_text_atomic
@@ -321,7 +322,7 @@ def selftest_register_map(vectors: LoadedVectors, *, core: str) -> RegisterMap:
             (Field("SCRATCH", 0, 32, "rw", "any value"),),
         ),
     )
-    base = "".join(ch if ch.isalnum() else "_" for ch in core).upper()
+    base = clean_identifier(core).upper()
     return RegisterMap(core=core, prefix=f"OFZ_ST_{base}", registers=regs)
 
 
@@ -495,5 +496,5 @@ def selftest_for_set(vector_dir, out_dir, *, check_hashes: bool = True) -> dict[
 
         core = build_hopfield_core(spec)
     vectors = load_vectors(vector_dir, check_hashes=check_hashes)
-    base = "".join(ch if ch.isalnum() else "_" for ch in vectors.set_name.lower())
+    base = clean_identifier(vectors.set_name.lower(), digit_first=True)
     return write_selftest_rtl(core, vectors, out_dir, name=f"octofuzz_selftest_{base}")

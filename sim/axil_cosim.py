@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from golden.fixed import FixedModel, build_constants, load_fixed_config
+from golden.names import clean_identifier
 from golden.spec_loader import load_spec
 from sim.runner import CocotbResults, run_cocotb
 
@@ -35,7 +36,7 @@ def expected_id(spec_sha256: str, config_path: Path) -> int:
 
 
 def _reg_name(text: str) -> str:
-    return "".join(ch if ch.isalnum() else "_" for ch in text).upper()
+    return clean_identifier(text).upper()
 
 
 def write_axil_tb_config(

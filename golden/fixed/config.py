@@ -84,6 +84,8 @@ def resolve_config_path(path_or_name: str | Path) -> Path:
     path = Path(path_or_name)
     if path.is_file():
         return path
+    if path.exists():
+        raise ConfigError(f"{path_or_name}: not a regular file")
     builtin = CONFIG_DIR / f"{path_or_name}.toml"
     if not path.suffix and builtin.is_file():
         return builtin
@@ -340,7 +342,10 @@ def load_fixed_config(path_or_name: str | Path | FixedConfig, spec: FisSpec) -> 
     else:
         path = resolve_config_path(path_or_name)
         label = str(path_or_name) if Path(path_or_name).is_file() else f"builtin:{path_or_name}"
-        data = path.read_bytes()
+        try:
+            data = path.read_bytes()
+        except OSError as exc:
+            raise ConfigError(f"{label}: cannot read: {exc.strerror or exc}") from None
         try:
             doc = tomllib.loads(data.decode("utf-8"))
         except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

@@ -10,6 +10,7 @@ import numpy as np
 from golden.fixed.config import FixedConfig, load_fixed_config
 from golden.fixed.constants import build_constants
 from golden.fixed.model import FixedModel
+from golden.names import NO_RULE_FIRED, raw_name, saturated_name
 from golden.spec import FisSpec
 
 __all__ = ["quantize_inputs", "model_for", "evaluate_fixed"]
@@ -53,9 +54,9 @@ def evaluate_fixed(spec: FisSpec, config, x_float) -> dict[str, np.ndarray]:
     for o, name in enumerate(c.output_names):
         cols[name] = c.output_formats[o].to_real(res.outputs_raw[:, o])
     for o, name in enumerate(c.output_names):
-        cols[f"{name}_raw"] = res.outputs_raw[:, o]
+        cols[raw_name(name)] = res.outputs_raw[:, o]
     flags = res.input_saturated | outside
     for i, name in enumerate(c.input_names):
-        cols[f"{name}_saturated"] = flags[:, i].astype(np.int64)
-    cols["no_rule_fired"] = res.no_rule_fired.astype(np.int64)
+        cols[saturated_name(name)] = flags[:, i].astype(np.int64)
+    cols[NO_RULE_FIRED] = res.no_rule_fired.astype(np.int64)
     return cols

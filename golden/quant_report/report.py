@@ -21,6 +21,7 @@ import numpy as np
 from golden.fixed import FixedConfig, build_constants
 from golden.fixed.quant import QuantReport, quant_errors
 from golden.hopfield_spec import HopfieldSpec
+from golden.names import clean_identifier
 from golden.quant_report.field import ErrorField, error_field, float_field
 from golden.quant_report.hopfield_check import HopfieldAgreement, check_hopfield
 from golden.spec import FisSpec
@@ -84,7 +85,7 @@ class ConfigSection:
 
     @property
     def slug(self) -> str:
-        return "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in self.config.name)
+        return clean_identifier(self.config.name, keep="-", digit_first=True)
 
 
 @dataclass

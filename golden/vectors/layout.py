@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from golden.names import NO_RULE_FIRED, saturated_name
 from golden.qformat import QFormat
 
 __all__ = ["Field", "WordLayout", "fuzzy_layouts", "hopfield_layouts", "iterations_width"]
@@ -118,8 +119,8 @@ def fuzzy_layouts(constants) -> tuple[WordLayout, WordLayout]:
     c = constants
     inputs = tuple(_q_field(n, f) for n, f in zip(c.input_names, c.input_formats, strict=True))
     outs = [_q_field(n, f) for n, f in zip(c.output_names, c.output_formats, strict=True)]
-    outs += [Field(f"{n}_saturated", 1) for n in c.input_names]
-    outs.append(Field("no_rule_fired", 1))
+    outs += [Field(saturated_name(n), 1) for n in c.input_names]
+    outs.append(Field(NO_RULE_FIRED, 1))
     return WordLayout(inputs), WordLayout(tuple(outs))
 
 

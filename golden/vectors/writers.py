@@ -25,6 +25,7 @@ import zipfile
 
 import numpy as np
 
+from golden.names import raw_name
 from golden.vectors.layout import Field, WordLayout
 from golden.vectors.sets import VectorSet
 
@@ -196,7 +197,7 @@ def _csv_columns(
         raw = values[:, k].tolist()
         if f.q:
             scale = float(1 << f.frac_bits)
-            names += [f.name, f"{f.name}_raw"]
+            names += [f.name, raw_name(f.name)]
             cols += [[repr(v / scale) for v in raw], [str(v) for v in raw]]
         else:
             names.append(f.name)

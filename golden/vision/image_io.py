@@ -3,14 +3,45 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import cv2
 import numpy as np
+from PIL import Image
 
 from golden.errors import UserError
 
-__all__ = ["read_bgr", "to_gray", "write_png"]
+__all__ = ["MAX_PIXELS", "read_bgr", "to_gray", "write_png"]
+
+#: Largest image read (width * height): 40 Mpx is 120 MB as uint8 BGR, several times that
+#: in the pipeline's float32 planes.
+MAX_PIXELS = 40_000_000
+
+
+def _check_claimed_size(path: Path, data: np.ndarray) -> None:
+    """Refuse an image whose header claims more than :data:`MAX_PIXELS` before decoding it.
+
+    Pillow reads only the header here (``Image.open`` is lazy); OpenCV has no header-only
+    reader. A format Pillow does not know is left to OpenCV (whose own limit is 2^30 pixels).
+    """
+    try:
+        with Image.open(io.BytesIO(data.tobytes())) as im:
+            width, height = im.size
+    except Image.DecompressionBombError:
+        width = height = None
+    except (OSError, ValueError, SyntaxError, Image.UnidentifiedImageError):
+        return
+    if width is None or width * height > MAX_PIXELS:
+        if width is None:
+            size = f"more than {2 * (Image.MAX_IMAGE_PIXELS or 0):,} pixels"
+            need = ""
+        else:
+            size = f"{width}x{height}"
+            need = f" ({width * height * 3 / 2**30:.1f} GiB as BGR)"
+        raise UserError(
+            f"{path}: image header claims {size}{need}; the limit is {MAX_PIXELS:,} pixels"
+        )
 
 
 def read_bgr(path: str | Path) -> np.ndarray:
@@ -26,7 +57,12 @@ def read_bgr(path: str | Path) -> np.ndarray:
         raise UserError(f"{p}: cannot read: {exc.strerror or exc}") from None
     if data.size == 0:
         raise UserError(f"{p}: empty file, not an image")
-    image = cv2.imdecode(data, cv2.IMREAD_COLOR)
+    _check_claimed_size(p, data)
+    try:
+        image = cv2.imdecode(data, cv2.IMREAD_COLOR)
+    except cv2.error as exc:
+        reason = str(exc).strip().splitlines()[-1][:120]
+        raise UserError(f"{p}: OpenCV cannot decode it: {reason}") from None
     if image is None:
         raise UserError(f"{p}: not an image OpenCV can decode (PNG, JPEG, BMP, TIFF, ...)")
     if image.shape[0] < 16 or image.shape[1] < 16:

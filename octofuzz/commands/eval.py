@@ -81,9 +81,19 @@ def parse_at(spec, items: list[str]):
 
 def _evaluate(spec, args, x):
     if args.fixed is None:
-        from golden.reference import evaluate_reference
+        from golden.reference import evaluate_reference, fast_path_applies
 
+        if args.method == "fast" and not fast_path_applies(spec):
+            raise UserError(
+                f"--method fast: the fast path does not cover spec {spec.name!r} "
+                f"({spec.defuzz}, {spec.implication} implication, {spec.aggregation} "
+                "aggregation); use --method auto or dense"
+            )
         return evaluate_reference(spec, x, method=args.method)
+    if args.method != "auto":
+        raise UserError(
+            f"--method {args.method}: chooses the float reference path, not with --fixed"
+        )
     try:
         from golden.fixed import evaluate_fixed
     except ImportError as exc:

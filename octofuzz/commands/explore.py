@@ -12,6 +12,8 @@ import sys
 import time
 from pathlib import Path
 
+from golden.names import clean_identifier
+
 __all__ = ["register", "run", "ProgressBar", "DEFAULT_BUDGET_SPACE"]
 
 #: Searched by ``--budget`` when no ``--vary`` is given (a centroid base also gets
@@ -343,4 +345,4 @@ def _budget(args, spec, base, base_arg, rows, names, budget, estimate, out) -> i
 
 
 def _slug(text: str) -> str:
-    return "".join(ch if ch.isalnum() else ("pct" if ch == "%" else "_") for ch in text)
+    return clean_identifier(text.replace("%", "pct"), digit_first=True)
