@@ -59,6 +59,8 @@ def control_surface(
     for name in fixed:
         if name not in names:
             raise UserError(f"--at {name}: unknown input (inputs: {', '.join(names)})")
+        if name in (x_name, y_name):
+            raise UserError(f"--at {name}: is on an axis of the plot (--x / --y), not fixed")
     vx = spec.inputs[names.index(x_name)]
     xs = np.linspace(vx.lo, vx.hi, points)
     if y_name is None:

@@ -38,6 +38,7 @@ __all__ = [
     "input_file",
     "input_dir",
     "one_line_error",
+    "assignment",
 ]
 
 #: Largest seed: every random source in the project (numpy, random, the C++ harness) takes
@@ -287,3 +288,21 @@ class Parser(argparse.ArgumentParser):
     def error(self, message: str):
         sys.stderr.write(f"octofuzz: error: {one_line_error(message)}\n")
         sys.exit(2)
+
+
+def assignment(value_type=None):
+    """``NAME=VALUE`` (e.g. a repeatable ``--at``): ``(name, value)``, the value parsed by
+    ``value_type`` (default :func:`finite_float`)."""
+    value_type = value_type or finite_float()
+
+    def parse(text: str) -> tuple[str, object]:
+        name, sep, rest = text.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise _Fail(f"{text!r}: expected NAME=VALUE")
+        try:
+            return name, value_type(rest.strip())
+        except argparse.ArgumentTypeError as exc:
+            raise _Fail(f"{name}: {exc}") from None
+
+    return _named(parse, "NAME=VALUE")

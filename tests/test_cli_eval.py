@@ -53,11 +53,11 @@ def test_csv_to_stdout_and_fixed(tmp_path, capsys):
         (["--at", "dtheta=1"], "--at: no value for input dphi (give --at dphi=VALUE)"),
         (
             ["--at", "dtheta=1", "--at", "dpsi=2"],
-            "--at dpsi=2: unknown input 'dpsi' (inputs: dtheta, dphi)",
+            "--at dpsi: unknown input (inputs: dtheta, dphi)",
         ),
-        (["--at", "dtheta=x", "--at", "dphi=1"], "--at dtheta=x: 'x' is not a number"),
-        (["--at", "dtheta", "--at", "dphi=1"], "--at dtheta: expected NAME=VALUE"),
-        (["--at", "dtheta=nan", "--at", "dphi=1"], "--at dtheta=nan: value must be finite"),
+        (["--at", "dtheta=x", "--at", "dphi=1"], "--at: dtheta: 'x' is not a number"),
+        (["--at", "dtheta", "--at", "dphi=1"], "--at: 'dtheta': expected NAME=VALUE"),
+        (["--at", "dtheta=nan", "--at", "dphi=1"], "--at: dtheta: 'nan': must be a finite number"),
     ],
 )
 def test_at_errors(capsys, argv, message):

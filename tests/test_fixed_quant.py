@@ -66,13 +66,16 @@ def test_bound_exceeded_exits_1(capsys):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["--at", "dtheta=1"], "octofuzz: error: --at: no value for input(s) dphi"),
+        (
+            ["--at", "dtheta=1"],
+            "octofuzz: error: --at: no value for input dphi (give --at dphi=VALUE)",
+        ),
         (
             ["--at", "roll=1", "--at", "dphi=0", "--at", "dtheta=0"],
-            "octofuzz: error: --at: no input 'roll' in spec 'paper' (inputs: dtheta, dphi)",
+            "octofuzz: error: --at roll: unknown input (inputs: dtheta, dphi)",
         ),
-        (["--at", "dtheta"], "octofuzz: error: --at: expected NAME=VALUE, got 'dtheta'"),
-        (["--grid", "1"], "octofuzz: error: --grid: need at least 2 points per input, got 1"),
+        (["--at", "dtheta"], "octofuzz: error: --at: 'dtheta': expected NAME=VALUE"),
+        (["--grid", "1"], "octofuzz: error: --grid: 1: points per input must be in [2, 100000]"),
     ],
 )
 def test_user_errors(capsys, argv, message):

@@ -15,6 +15,7 @@ import numpy as np
 
 from golden.errors import UserError
 from golden.fixed.evaluate import evaluate_fixed, model_for
+from golden.memory import require_memory
 from golden.reference import infer
 from golden.spec import FisSpec
 
@@ -88,6 +89,11 @@ def _outputs(cols: dict[str, np.ndarray], spec: FisSpec) -> np.ndarray:
     return np.stack([cols[name] for name in spec.output_names], axis=1)
 
 
+#: Peak bytes per grid point and variable (inputs + outputs), measured: ``octofuzz quant
+#: --spec paper --fixed paper-q --grid 1201`` peaks at 437 MB, 262 B per point for 10 variables.
+_BYTES_PER_POINT = 32
+
+
 def quant_errors(
     spec: FisSpec,
     config,
@@ -101,6 +107,12 @@ def quant_errors(
         points_per_input = 601 if n <= 2 else max(2, int(601 ** (2 / n)))
     if points_per_input < 2:
         raise UserError(f"--grid: need at least 2 points per input, got {points_per_input}")
+    n_points = points_per_input ** len(spec.inputs)
+    require_memory(
+        "--grid",
+        n_points * _BYTES_PER_POINT * (len(spec.inputs) + len(spec.outputs)),
+        f"{points_per_input}^{len(spec.inputs)} = {n_points:,} points",
+    )
     model = model_for(spec, config)
     point = default_point(spec) if point is None else dict(point)
     for name in point:

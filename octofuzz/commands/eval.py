@@ -3,12 +3,12 @@
 
 from __future__ import annotations
 
-import math
 import sys
 
 from golden.errors import UserError
+from octofuzz.options import assignment, input_file, output_file
 
-__all__ = ["register", "run", "parse_at"]
+__all__ = ["register", "run", "parse_at", "input_point"]
 
 
 def register(tree) -> None:
@@ -29,15 +29,19 @@ def register(tree) -> None:
         help="fixed-point config (path or built-in name): evaluate the integer model",
     )
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--input", metavar="CSV", help="CSV whose header names the spec's inputs")
+    src.add_argument(
+        "--input", type=input_file, metavar="CSV", help="CSV whose header names the spec's inputs"
+    )
     src.add_argument(
         "--at",
         action="append",
+        type=assignment(),
         metavar="NAME=VALUE",
         help="one input value (repeat for every input); prints a table",
     )
     p.add_argument(
         "--output",
+        type=output_file,
         metavar="CSV",
         help="write the results as CSV (default with --input: standard output)",
     )
@@ -50,32 +54,28 @@ def register(tree) -> None:
     p.set_defaults(func=run)
 
 
-def parse_at(spec, items: list[str]):
-    """``["dtheta=-3.2", ...]`` -> float64 ``(1, n_inputs)`` in the spec's input order."""
+def input_point(spec, pairs, *, complete: bool = True) -> dict[str, float]:
+    """``--at`` pairs ``[("dtheta", -3.2), ...]`` (:func:`octofuzz.options.assignment`) as a
+    dict; an unknown or repeated input, or (``complete``) a missing one, is refused."""
+    values: dict[str, float] = {}
+    for name, value in pairs or ():
+        if name not in spec.input_names:
+            raise UserError(f"--at {name}: unknown input (inputs: {', '.join(spec.input_names)})")
+        if name in values:
+            raise UserError(f"--at {name}: input given twice")
+        values[name] = value
+    if complete:
+        for name in spec.input_names:
+            if name not in values:
+                raise UserError(f"--at: no value for input {name} (give --at {name}=VALUE)")
+    return values
+
+
+def parse_at(spec, pairs):
+    """``--at`` pairs -> float64 ``(1, n_inputs)`` in the spec's input order."""
     import numpy as np
 
-    values: dict[str, float] = {}
-    for item in items:
-        name, sep, text = item.partition("=")
-        name = name.strip()
-        if not sep or not name:
-            raise UserError(f"--at {item}: expected NAME=VALUE")
-        if name not in spec.input_names:
-            raise UserError(
-                f"--at {item}: unknown input {name!r} (inputs: {', '.join(spec.input_names)})"
-            )
-        if name in values:
-            raise UserError(f"--at {item}: input {name} given twice")
-        try:
-            value = float(text)
-        except ValueError:
-            raise UserError(f"--at {item}: {text.strip()!r} is not a number") from None
-        if not math.isfinite(value):
-            raise UserError(f"--at {item}: value must be finite")
-        values[name] = value
-    for name in spec.input_names:
-        if name not in values:
-            raise UserError(f"--at: no value for input {name} (give --at {name}=VALUE)")
+    values = input_point(spec, pairs)
     return np.array([[values[n] for n in spec.input_names]], dtype=np.float64)
 
 

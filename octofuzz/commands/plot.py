@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from octofuzz.options import assignment, integer, output_file
+
 __all__ = ["register", "run_surface"]
 
 
@@ -14,35 +16,35 @@ def register(tree) -> None:
     )
     p.add_argument("--spec", required=True, metavar="SPEC", help="spec file or built-in name")
     p.add_argument("--output", required=True, metavar="NAME", help="output variable to plot")
-    p.add_argument("--out", required=True, metavar="FILE.png", help="PNG file to write")
+    p.add_argument(
+        "--out", required=True, type=output_file, metavar="FILE.png", help="PNG file to write"
+    )
     p.add_argument("--x", metavar="INPUT", help="input on the x axis (default: the first)")
     p.add_argument("--y", metavar="INPUT", help="input on the y axis (default: the second)")
     p.add_argument(
         "--at",
         action="append",
+        type=assignment(),
         default=[],
         metavar="NAME=VALUE",
         help="value of another input (default: middle of its range)",
     )
-    p.add_argument("--points", type=int, default=61, help="grid points per axis (default 61)")
+    p.add_argument(
+        "--points",
+        type=integer(2, 1001, what="grid points per axis"),
+        default=61,
+        help="grid points per axis, 2..1001 (default 61)",
+    )
     p.set_defaults(func=run_surface)
 
 
 def run_surface(args) -> int:
-    from golden.errors import UserError
     from golden.spec_loader import load_spec
     from golden.surface import control_surface, plot_surface
+    from octofuzz.commands.eval import input_point
 
     spec = load_spec(args.spec)
-    fixed = {}
-    for item in args.at:
-        name, sep, text = item.partition("=")
-        try:
-            fixed[name.strip()] = float(text)
-        except ValueError:
-            raise UserError(f"--at {item}: expected NAME=VALUE with a number") from None
-        if not sep:
-            raise UserError(f"--at {item}: expected NAME=VALUE")
+    fixed = input_point(spec, args.at, complete=False)
     surface = control_surface(
         spec, args.output, x_name=args.x, y_name=args.y, points=args.points, fixed=fixed
     )

@@ -3,34 +3,21 @@
 
 from __future__ import annotations
 
-from golden.errors import UserError
+from octofuzz.options import assignment, finite_float, integer
 
 __all__ = ["register", "run"]
-
-
-def _point(items: list[str] | None) -> dict[str, float] | None:
-    if not items:
-        return None
-    point = {}
-    for item in items:
-        name, sep, value = item.partition("=")
-        if not sep or not name:
-            raise UserError(f"--at: expected NAME=VALUE, got {item!r}")
-        try:
-            point[name.strip()] = float(value)
-        except ValueError:
-            raise UserError(f"--at: {name}: not a number: {value!r}") from None
-    return point
 
 
 def run(args) -> int:
     from golden.fixed.quant import format_report, quant_errors
     from golden.spec_loader import load_spec
+    from octofuzz.commands.eval import input_point
 
     spec = load_spec(args.spec)
+    point = input_point(spec, args.at) if args.at else None
     status = 0
     for i, config in enumerate(args.fixed):
-        report = quant_errors(spec, config, points_per_input=args.grid, point=_point(args.at))
+        report = quant_errors(spec, config, points_per_input=args.grid, point=point)
         if i:
             print()
         print(format_report(report, args.bound))
@@ -55,7 +42,7 @@ def register(tree) -> None:
     )
     parser.add_argument(
         "--grid",
-        type=int,
+        type=integer(2, 100_000, what="points per input"),
         default=None,
         metavar="N",
         help="points per input range (default 601 for <= 2 inputs)",
@@ -63,12 +50,13 @@ def register(tree) -> None:
     parser.add_argument(
         "--at",
         action="append",
+        type=assignment(),
         metavar="NAME=VALUE",
         help="the single point to report (default: Table 4's for paper)",
     )
     parser.add_argument(
         "--bound",
-        type=float,
+        type=finite_float(0.0, 100.0, unit="%"),
         default=None,
         metavar="PCT",
         help="exit 1 if any output's max |error| exceeds PCT %% of its range",
