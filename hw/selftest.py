@@ -30,7 +30,13 @@ from amaranth.lib.wiring import In, Out
 
 from golden.errors import InputDataError
 from golden.names import clean_identifier
-from golden.vectors import MANIFEST, WordLayout, load_manifest, read_mem
+from golden.vectors import (
+    MANIFEST,
+    WordLayout,
+    check_recorded_hashes,
+    load_manifest,
+    read_mem,
+)
 from hw.axil import axil_signature, render_sv_top
 from hw.emit import emit_sv, write_text_atomic
 from hw.regmap import Field, Register, RegisterMap, render_c_header, render_markdown
@@ -73,7 +79,7 @@ class LoadedVectors:
 
 def load_vectors(directory, *, check_hashes: bool = True) -> LoadedVectors:
     """Read ``inputs.mem`` / ``expected.mem`` of an exported set. With ``check_hashes``
-    (default) a file whose SHA-256 differs from ``manifest.json`` is refused
+    (default) a set with any file whose SHA-256 differs from ``manifest.json`` is refused
     (:class:`InputDataError`, one line); tests pass ``False`` to plant a corrupted word."""
     d = Path(directory)
     manifest = load_manifest(d / MANIFEST)
@@ -81,15 +87,11 @@ def load_vectors(directory, *, check_hashes: bool = True) -> LoadedVectors:
         "inputs.mem": WordLayout.from_list(manifest["layout"]["inputs"]),
         "expected.mem": WordLayout.from_list(manifest["layout"]["expected"]),
     }
-    recorded = {e["file"]: e["sha256"] for e in manifest["files"]}
+    if check_hashes:
+        check_recorded_hashes(d, manifest)
     words = {}
     for name, layout in layouts.items():
-        path = d / name
-        words[name] = tuple(read_mem(path, layout, count=manifest["count"]))
-        if check_hashes and hashlib.sha256(path.read_bytes()).hexdigest() != recorded.get(name):
-            raise InputDataError(
-                f"{path}: sha256 differs from {d / MANIFEST} (run octofuzz vectors verify {d})"
-            )
+        words[name] = tuple(read_mem(d / name, layout, count=manifest["count"]))
     if not words["inputs.mem"]:
         raise InputDataError(f"{d / 'inputs.mem'}: no vectors")
     return LoadedVectors(

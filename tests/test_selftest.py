@@ -154,7 +154,8 @@ def test_corrupted_file_is_refused_unless_told(hopfield_set, tmp_path):
     _flip(bad / "expected.mem", 3, bit=1)
     with pytest.raises(InputDataError) as info:
         load_vectors(bad)
-    assert str(info.value).startswith(f"{bad}/expected.mem: sha256 differs from {bad}/manifest")
+    assert str(info.value).startswith(f"{bad}/expected.mem: sha256 ")
+    assert f"{bad}/manifest.json records" in str(info.value)
 
 
 def test_vectors_of_another_network_do_not_fit(tmp_path):

@@ -24,6 +24,7 @@ from golden.vectors.sets import (
 )
 from golden.vectors.verify import (
     VerifyReport,
+    check_recorded_hashes,
     load_manifest,
     load_sources,
     read_mem,
@@ -38,6 +39,7 @@ __all__ = [
     "VectorParams",
     "VectorSet",
     "VerifyReport",
+    "check_recorded_hashes",
     "expected_raw_for",
     "fuzzy_layouts",
     "generate",

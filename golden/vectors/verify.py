@@ -24,10 +24,18 @@ import numpy as np
 from golden.errors import InputDataError, UserError
 from golden.vectors.layout import WordLayout
 from golden.vectors.manifest import GENERATOR, MANIFEST, params_of
+from golden.vectors.schema import validate_manifest
 from golden.vectors.sets import expected_raw_for, generate
 from golden.vectors.writers import FILE_NAMES, FORMAT_VERSION, render_all
 
-__all__ = ["VerifyReport", "load_manifest", "load_sources", "read_mem", "verify_vector_set"]
+__all__ = [
+    "VerifyReport",
+    "check_recorded_hashes",
+    "load_manifest",
+    "load_sources",
+    "read_mem",
+    "verify_vector_set",
+]
 
 _IDENTITY = re.compile(
     r"spec (?P<spec>\S+) sha256 (?P<spec_sha>[0-9a-f]{64}) \| "
@@ -79,36 +87,32 @@ def load_manifest(path: Path) -> dict:
         doc = json.loads(text)
     except json.JSONDecodeError as exc:
         raise InputDataError(f"{path}:{exc.lineno}: not valid JSON: {exc.msg}") from None
-    if not isinstance(doc, dict) or doc.get("generator") != GENERATOR:
-        raise InputDataError(f"{path}: generator: not a manifest written by {GENERATOR}")
-    if doc.get("format_version") != FORMAT_VERSION:
-        raise InputDataError(
-            f"{path}: format_version: {doc.get('format_version')!r}, this octofuzz reads "
-            f"{FORMAT_VERSION}"
-        )
-    checks = {
-        "kind": lambda v: v in ("fuzzy", "hopfield"),
-        "spec": lambda v: isinstance(v, dict) and {"name", "source", "sha256"} <= set(v),
-        "config": lambda v: (
-            v is None or (isinstance(v, dict) and {"name", "source", "sha256"} <= set(v))
-        ),
-        "selection": lambda v: v in ("random", "exhaustive"),
-        "count": lambda v: isinstance(v, int) and v >= 0,
-        "seed": lambda v: isinstance(v, int),
-        "layout": lambda v: isinstance(v, dict) and {"inputs", "expected"} <= set(v),
-        "files": lambda v: (
-            isinstance(v, list)
-            and all(isinstance(e, dict) and {"file", "sha256"} <= set(e) for e in v)
-        ),
-    }
-    for key, ok in checks.items():
-        if key not in doc:
-            raise InputDataError(f"{path}: {key}: missing")
-        if not ok(doc[key]):
-            raise InputDataError(f"{path}: {key}: malformed value {doc[key]!r:.60}")
-    if doc["kind"] == "fuzzy" and doc["config"] is None:
-        raise InputDataError(f"{path}: config: a fuzzy set needs its fixed-point config")
-    return doc
+    except RecursionError:
+        raise InputDataError(f"{path}: not valid JSON: nested too deeply") from None
+    return validate_manifest(doc, path, generator=GENERATOR, format_version=FORMAT_VERSION)
+
+
+def check_recorded_hashes(directory, manifest: dict, names=None) -> None:
+    """Every file the manifest lists (or those of ``names``) has the recorded SHA-256 and
+    size; :class:`InputDataError` names the first file that does not."""
+    d = Path(directory)
+    for entry in manifest["files"]:
+        if names is not None and entry["file"] not in names:
+            continue
+        path = d / entry["file"]
+        try:
+            data = path.read_bytes()
+        except FileNotFoundError:
+            raise InputDataError(f"{path}: missing (listed in {d / MANIFEST})") from None
+        except OSError as exc:
+            raise InputDataError(f"{path}: cannot read: {exc.strerror or exc}") from None
+        sha = hashlib.sha256(data).hexdigest()
+        if sha != entry["sha256"] or len(data) != entry["bytes"]:
+            raise InputDataError(
+                f"{path}: sha256 {_short(sha)} ({len(data)} bytes) is not the "
+                f"{_short(entry['sha256'])} ({entry['bytes']} bytes) {d / MANIFEST} records "
+                f"(run octofuzz vectors verify {d})"
+            )
 
 
 def read_mem(path, layout: WordLayout, *, count: int | None = None) -> list[int]:
@@ -339,7 +343,11 @@ def verify_vector_set(
         if not path.is_file():
             report.problems.append(f"{path}: missing (listed in {MANIFEST})")
             continue
-        data[name] = path.read_bytes()
+        try:
+            data[name] = path.read_bytes()
+        except OSError as exc:
+            report.problems.append(f"{path}: cannot read: {exc.strerror or exc}")
+            continue
         hash_ok[name] = hashlib.sha256(data[name]).hexdigest() == entry["sha256"]
     explained: set[str] = set()
     _check_identity(report, mpath, manifest, data, explained)
@@ -409,11 +417,13 @@ def verify_vector_set(
 
 def load_sources(directory, *, spec: str | None = None, config: str | None = None):
     """(manifest, spec, config or None) of the set in ``directory``, the spec/config loaded
-    from the manifest's sources (or the overrides) and checked against its SHA-256;
-    :class:`InputDataError` names the manifest and the reason."""
+    from the manifest's sources (or the overrides) and checked against its SHA-256, every
+    listed file checked against its recorded SHA-256; :class:`InputDataError` names the
+    file that is wrong and the reason."""
     d = Path(directory)
     mpath = d / MANIFEST
     manifest = load_manifest(mpath)
+    check_recorded_hashes(d, manifest)
     params = params_of(manifest, spec=spec, config=config)
     report = VerifyReport(directory=d)
     if not _check_sources(report, mpath, manifest, params):

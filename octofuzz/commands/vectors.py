@@ -6,7 +6,14 @@ from __future__ import annotations
 import sys
 
 from golden.errors import UserError
-from golden.vectors import VectorParams, generate, verify_vector_set, write_vector_set
+from golden.vectors import (
+    MAX_VECTORS,
+    VectorParams,
+    generate,
+    verify_vector_set,
+    write_vector_set,
+)
+from octofuzz.options import SEED, input_dir, integer, output_dir
 
 __all__ = ["register", "run", "run_verify", "DEFAULT_COUNT"]
 
@@ -17,8 +24,6 @@ DEFAULT_COUNT = 1024
 def run(args) -> int:
     if args.hopfield and (args.spec or args.fixed):
         raise UserError("--hopfield: give either --hopfield SPEC or --spec S --fixed F, not both")
-    if args.count is not None and args.count < 1:
-        raise UserError(f"--count: must be at least 1, got {args.count}")
     selection = "exhaustive" if args.exhaustive else "random"
     count = 0 if args.exhaustive else (args.count or DEFAULT_COUNT)
     if args.hopfield:
@@ -90,24 +95,26 @@ def register(tree) -> None:
     parser.add_argument(
         "--hopfield", metavar="SPEC", help="Hopfield spec instead (e.g. hopfield-paper)"
     )
-    parser.add_argument("--out", help="output folder (files are replaced one by one, atomically)")
+    parser.add_argument(
+        "--out", type=output_dir, help="output folder (files are replaced one by one, atomically)"
+    )
     amount = parser.add_mutually_exclusive_group()
     amount.add_argument(
         "--count",
-        type=int,
+        type=integer(1, MAX_VECTORS, what="vector count"),
         help=f"number of vectors (default {DEFAULT_COUNT}; Hopfield default: --exhaustive)",
     )
     amount.add_argument(
         "--exhaustive", action="store_true", help="every input combination (at most 2^20)"
     )
-    parser.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    parser.add_argument("--seed", type=SEED, default=1, help="random seed (default 1)")
     parser.set_defaults(func=run)
 
     verify = tree.add(
         ("vectors", "verify"),
         help="re-check a vector folder: SHA-256 of every file, identity, golden/ recomputation",
     )
-    verify.add_argument("dir", metavar="DIR", help="folder holding manifest.json")
+    verify.add_argument("dir", type=input_dir, metavar="DIR", help="folder holding manifest.json")
     verify.add_argument("--spec", help="load the spec from here instead of the manifest's source")
     verify.add_argument(
         "--fixed", help="load the config from here instead of the manifest's source"
@@ -118,14 +125,20 @@ def register(tree) -> None:
         ("vectors", "ps"),
         help="write octofuzz_regs.h + octofuzz_ps_binding.h for the PS test program (fuzzy set)",
     )
-    ps.add_argument("dir", metavar="DIR", help="fuzzy vector set folder (manifest.json)")
-    ps.add_argument("--out", required=True, help="folder for the two headers")
+    ps.add_argument(
+        "dir", type=input_dir, metavar="DIR", help="fuzzy vector set folder (manifest.json)"
+    )
+    ps.add_argument("--out", required=True, type=output_dir, help="folder for the two headers")
     ps.set_defaults(func=run_ps)
 
     selftest = tree.add(
         ("vectors", "selftest"),
         help="write the self-test wrapper RTL (core + ROMs from DIR's .mem files + AXI4-Lite)",
     )
-    selftest.add_argument("dir", metavar="DIR", help="vector set folder (manifest.json)")
-    selftest.add_argument("--out", required=True, help="folder for the .sv files and header")
+    selftest.add_argument(
+        "dir", type=input_dir, metavar="DIR", help="vector set folder (manifest.json)"
+    )
+    selftest.add_argument(
+        "--out", required=True, type=output_dir, help="folder for the .sv files and header"
+    )
     selftest.set_defaults(func=run_selftest)
