@@ -487,7 +487,7 @@ def selftest_for_set(vector_dir, out_dir, *, check_hashes: bool = True) -> dict[
     describes: module ``octofuzz_selftest_<set>`` (see :func:`write_selftest_rtl`)."""
     from golden.vectors import load_sources
 
-    manifest, spec, config = load_sources(vector_dir)
+    manifest, spec, config = load_sources(vector_dir, check_hashes=check_hashes)
     if manifest["kind"] == "fuzzy":
         from golden.fixed import build_constants
         from hw.build import make_fuzzy_core

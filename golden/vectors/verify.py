@@ -415,7 +415,9 @@ def verify_vector_set(
     return report
 
 
-def load_sources(directory, *, spec: str | None = None, config: str | None = None):
+def load_sources(
+    directory, *, spec: str | None = None, config: str | None = None, check_hashes: bool = True
+):
     """(manifest, spec, config or None) of the set in ``directory``, the spec/config loaded
     from the manifest's sources (or the overrides) and checked against its SHA-256, every
     listed file checked against its recorded SHA-256; :class:`InputDataError` names the
@@ -423,7 +425,8 @@ def load_sources(directory, *, spec: str | None = None, config: str | None = Non
     d = Path(directory)
     mpath = d / MANIFEST
     manifest = load_manifest(mpath)
-    check_recorded_hashes(d, manifest)
+    if check_hashes:
+        check_recorded_hashes(d, manifest)
     params = params_of(manifest, spec=spec, config=config)
     report = VerifyReport(directory=d)
     if not _check_sources(report, mpath, manifest, params):

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from octofuzz.options import output_file
+
 __all__ = ["register", "run_check", "run_convert"]
 
 
@@ -19,6 +21,7 @@ def register(tree) -> None:
     convert.add_argument(
         "--out",
         required=True,
+        type=output_file,
         metavar="FILE",
         help="output file: .toml (spec TOML) or .fis (MATLAB)",
     )
