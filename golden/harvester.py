@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from golden.errors import SpecError, UserError
+from golden.errors import SpecError, UserError, shown_key
 
 __all__ = [
     "MU_0_H_PER_M",
@@ -188,11 +188,12 @@ class _Reader:
         """Refuse a table or key no reader asked for (a misspelt key would be ignored)."""
         for section, table in self.data.items():
             if section not in self.known:
-                raise self._fail(section, f"unknown table (allowed: {', '.join(self.known)})")
+                allowed = ", ".join(self.known)
+                raise self._fail(shown_key(section), f"unknown table (allowed: {allowed})")
             for key in table:
                 if key not in self.known[section]:
                     raise self._fail(
-                        f"{section}.{key}",
+                        f"{section}.{shown_key(key)}",
                         f"unknown key (allowed: {', '.join(self.known[section])})",
                     )
 

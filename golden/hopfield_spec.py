@@ -21,7 +21,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from golden.errors import SpecError
+from golden.errors import SpecError, shown_key
 
 __all__ = [
     "HopfieldSpec",
@@ -108,10 +108,11 @@ def parse_hopfield_spec(
         raise SpecError(f"{where}: hopfield: missing [hopfield] table")
     extra = set(doc) - {"hopfield"}
     if extra:
-        raise SpecError(f"{where}: {sorted(extra)[0]}: unknown table (only [hopfield] is allowed)")
+        first = shown_key(sorted(extra)[0])
+        raise SpecError(f"{where}: {first}: unknown table (only [hopfield] is allowed)")
     unknown = set(table) - _KNOWN_KEYS
     if unknown:
-        raise SpecError(f"{where}: hopfield.{sorted(unknown)[0]}: unknown key")
+        raise SpecError(f"{where}: hopfield.{shown_key(sorted(unknown)[0])}: unknown key")
     name = table.get("name")
     if not isinstance(name, str) or not name.strip():
         raise SpecError(f"{where}: hopfield.name: must be a non-empty string")

@@ -17,7 +17,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from golden.errors import SpecError
+from golden.errors import SpecError, shown_key
 from golden.names import check_variable_names
 from golden.spec import (
     AGGREGATION_METHODS,
@@ -134,7 +134,7 @@ def _type_name(value: Any) -> str:
 def _check_keys(ctx: _Ctx, field: str, table: dict, allowed: tuple[str, ...], required=()):
     for key in table:
         if key not in allowed:
-            where = f"{field}.{key}" if field else key
+            where = f"{field}.{shown_key(key)}" if field else shown_key(key)
             raise ctx.fail(where, f"unknown key (allowed: {', '.join(allowed)})")
     for key in required:
         if key not in table:

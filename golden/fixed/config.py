@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from golden.errors import ConfigError
+from golden.errors import ConfigError, shown_key
 from golden.qformat import MAX_WIDTH, ROUNDING_MODES, QFormat
 from golden.spec import FisSpec
 
@@ -110,7 +110,7 @@ def _table(ctx: _Ctx, field: str, value: Any, allowed: tuple[str, ...] | None) -
         for key in value:
             if key not in allowed:
                 raise ctx.fail(
-                    f"{field}.{key}" if field else key,
+                    f"{field}.{shown_key(key)}" if field else shown_key(key),
                     f"unknown key (allowed: {', '.join(allowed)})",
                 )
     return value

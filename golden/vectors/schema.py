@@ -14,7 +14,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
-from golden.errors import InputDataError
+from golden.errors import InputDataError, shown_key
 from golden.qformat import QFormat
 
 __all__ = ["MAX_FIELD_WIDTH", "MAX_SEED", "validate_manifest"]
@@ -39,7 +39,8 @@ class _Check:
             raise self.fail(field, f"expected an object, got {_kind(value)}")
         for key in value:
             if key not in keys:
-                raise self.fail(f"{field}.{key}" if field else key, "unknown key")
+                where = f"{field}.{shown_key(key)}" if field else shown_key(key)
+                raise self.fail(where, "unknown key")
         for key in keys:
             if key not in value:
                 raise self.fail(f"{field}.{key}" if field else key, "missing")
