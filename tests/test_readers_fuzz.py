@@ -151,19 +151,24 @@ def _finite_outputs(spec) -> None:
 
 # ------------------------------------------------------------------------------ spec TOML
 
+
+def _load_spec_file(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` and load it as a spec: refused, or finite outputs."""
+    from golden.spec_loader import load_spec
+
+    path.write_bytes(data)
+    spec = refused_or_valid(lambda: load_spec(path), str(path))
+    if spec is not None:
+        _finite_outputs(spec)
+
+
 SPEC_DOC = tomllib.loads(SPEC)
 
 
 @fuzz_settings(150)
 @given(data=byte_mutations(SPEC.encode()))
 def test_spec_toml_bytes(tmp_path, data):
-    from golden.spec_loader import load_spec
-
-    path = tmp_path / "s.toml"
-    path.write_bytes(data)
-    spec = refused_or_valid(lambda: load_spec(path), str(path))
-    if spec is not None:
-        _finite_outputs(spec)
+    _load_spec_file(tmp_path / "s.toml", data)
 
 
 @fuzz_settings(300)
@@ -209,13 +214,7 @@ def fis_line_mutations(draw):
 @fuzz_settings(150)
 @given(data=byte_mutations(FIS.encode()) | fis_line_mutations())
 def test_fis(tmp_path, data):
-    from golden.spec_loader import load_spec
-
-    path = tmp_path / "s.fis"
-    path.write_bytes(data)
-    spec = refused_or_valid(lambda: load_spec(path), str(path))
-    if spec is not None:
-        _finite_outputs(spec)
+    _load_spec_file(tmp_path / "s.fis", data)
 
 
 # ------------------------------------------------------------------------------------ CSV
