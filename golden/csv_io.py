@@ -125,11 +125,15 @@ def _column_text(values: np.ndarray) -> list[str]:
         return ["1" if v else "0" for v in values.tolist()]
     if np.issubdtype(values.dtype, np.integer):
         return list(map(str, values.tolist()))
-    return list(map(repr, values.astype(np.float64).tolist()))
+    floats = values.astype(np.float64)
+    if not np.isfinite(floats).all():  # a bug upstream: never write NaN / inf as data
+        raise ValueError("refusing to write a non-finite value to CSV")
+    return list(map(repr, floats.tolist()))
 
 
 def format_columns(columns: Mapping[str, np.ndarray]) -> str:
-    """CSV text: a header of the mapping's keys, then one row per element (same lengths)."""
+    """CSV text: a header of the mapping's keys, then one row per element (same lengths);
+    NaN or inf is never written (ValueError: an internal error, not data)."""
     names = list(columns)
     lengths = {len(np.asarray(v)) for v in columns.values()}
     if len(lengths) > 1:
