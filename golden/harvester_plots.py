@@ -8,11 +8,12 @@ half-written PNG.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import matplotlib
 import matplotlib.ticker
+
+from golden.atomic_write import atomic_path
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -50,11 +51,11 @@ def _voltage_V(spec: HarvesterSpec, *, turns, field_uT):
 
 
 def _save(fig, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
-    os.replace(tmp, path)
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=120, format="png")
+    finally:
+        plt.close(fig)
     return path
 
 

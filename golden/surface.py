@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from golden.atomic_write import atomic_path
 from golden.errors import UserError
 from golden.reference import infer
 from golden.spec import FisSpec
@@ -103,13 +104,9 @@ def plot_surface(surface: Surface, path: str | Path, *, title: str = "") -> Path
     ax.set_zlabel(_label(surface.z_name, surface.units[2]))
     ax.set_title(title or f"{surface.z_name} over {surface.x_name}, {surface.y_name}")
     fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
     try:
-        fig.savefig(tmp, format="png", metadata={"Software": None})
-        tmp.replace(path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise UserError(f"{path}: cannot write: {exc.strerror or exc}") from None
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format="png", metadata={"Software": None})
     finally:
         plt.close(fig)
     return path

@@ -103,11 +103,12 @@ def build_rtl(
     spec_arg: str, fixed_args: list[str], hopfield_args: list[str], out_dir, *, check: bool = False
 ) -> RtlBuild:
     """Emit all RTL for the spec and configs into ``out_dir`` (see the module docstring)."""
+    from golden.atomic_write import write_text_atomic
     from golden.fixed import build_constants, load_fixed_config
     from golden.spec_loader import load_spec
     from hw import checks
     from hw.axil import AxiLiteFuzzy, render_sv_top
-    from hw.emit import emit_sv, write_manifest, write_text_atomic
+    from hw.emit import emit_sv, write_manifest
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
 
     out_dir = Path(out_dir)

@@ -111,7 +111,7 @@ VLT_WAIVERS: tuple[tuple[str, str | None, str], ...] = (
 
 def write_waivers(sv_path) -> Path:
     """Write the Verilator configuration ``NAME.vlt`` beside ``NAME.sv`` (each waiver's reason)."""
-    from hw.emit import write_text_atomic
+    from golden.atomic_write import write_text_atomic
 
     sv_path = Path(sv_path)
     lines = [

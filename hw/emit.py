@@ -34,6 +34,8 @@ from amaranth.back import rtlil
 from amaranth.hdl import _ast, _ir
 from amaranth.lib import wiring
 
+from golden.atomic_write import write_text_atomic
+
 __all__ = [
     "SV_KEYWORDS",
     "emit_sv",
@@ -43,7 +45,6 @@ __all__ = [
     "sha256_bytes",
     "tool_versions",
     "write_manifest",
-    "write_text_atomic",
 ]
 
 #: IEEE 1800-2017 Annex B reserved keywords (a port named like one cannot be used from SV).
@@ -156,16 +157,6 @@ def sv_text(component: wiring.Component, *, name: str) -> str:
         "// Verilog-2005 subset, checked as IEEE 1800-2017 SystemVerilog (pyslang, Verilator).\n"
     )
     return header + verilog
-
-
-def write_text_atomic(path: Path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file + rename (never half a file)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_text(text, encoding="utf-8", newline="\n")
-    os.replace(tmp, path)
-    return path
 
 
 def emit_sv(component: wiring.Component, *, name: str, out_dir) -> Path:

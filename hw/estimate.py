@@ -92,9 +92,10 @@ def estimate_core(
     (True when read from ``cache_dir``). ``synth`` replaces :func:`hw.checks.synth_xilinx`
     (tests pass a fake).
     """
+    from golden.atomic_write import write_text_atomic
     from hw.build import make_fuzzy_core
     from hw.checks import synth_xilinx
-    from hw.emit import emit_sv, write_text_atomic
+    from hw.emit import emit_sv
 
     key = estimate_key(spec, config)
     cache_dir = Path(cache_dir)

@@ -144,8 +144,8 @@ def c_comment_safe(header: str) -> str:
 def write_ps_headers(vector_dir, out_dir) -> dict[str, Path]:
     """For the fuzzy set in ``vector_dir``: ``out_dir/octofuzz_regs.h`` (the register map of
     the core ``make rtl`` builds from the same spec + config) and ``octofuzz_ps_binding.h``."""
+    from golden.atomic_write import write_text_atomic
     from golden.vectors import load_sources
-    from hw.emit import write_text_atomic
     from hw.regmap import render_c_header
 
     manifest, spec, config = load_sources(vector_dir)

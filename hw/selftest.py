@@ -28,10 +28,11 @@ from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
 from amaranth.lib.wiring import In, Out
 
+from golden.atomic_write import write_text_atomic
 from golden.errors import InputDataError
 from golden.vectors import MANIFEST, WordLayout, load_manifest, read_mem
 from hw.axil import axil_signature, render_sv_top
-from hw.emit import emit_sv, write_text_atomic
+from hw.emit import emit_sv
 from hw.regmap import Field, Register, RegisterMap, render_c_header, render_markdown
 
 __all__ = [

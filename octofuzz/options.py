@@ -59,12 +59,16 @@ def _named(fn, name: str):
 # -- numbers ---------------------------------------------------------------------------------
 
 
+def _num(v) -> str:
+    return str(v) if isinstance(v, int) else f"{v:g}"
+
+
 def _range_text(lo, hi, lo_open=False, hi_open=False) -> str:
     if lo is not None and hi is not None:
-        return f"in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+        return f"in {'(' if lo_open else '['}{_num(lo)}, {_num(hi)}{')' if hi_open else ']'}"
     if lo is not None:
-        return f"{'>' if lo_open else '>='} {lo:g}"
-    return f"{'<' if hi_open else '<='} {hi:g}"
+        return f"{'>' if lo_open else '>='} {_num(lo)}"
+    return f"{'<' if hi_open else '<='} {_num(hi)}"
 
 
 def finite_float(lo=None, hi=None, *, lo_open=False, hi_open=False, unit: str = ""):
@@ -159,7 +163,7 @@ def _stat(path: Path):
     except (FileNotFoundError, NotADirectoryError):  # missing, or under a file
         return None
     except OSError as exc:
-        raise _Fail(f"cannot inspect: {exc.strerror or exc}") from None
+        raise _Fail(f"{path}: cannot inspect: {exc.strerror or exc}") from None
 
 
 def _nearest_existing(path: Path) -> Path:
@@ -174,11 +178,11 @@ def _creatable(path: Path) -> None:
     anc = _nearest_existing(path.parent if str(path.parent) else Path("."))
     st = _stat(anc)
     if st is None:
-        raise _Fail(f"{anc} is a dangling symbolic link")
+        raise _Fail(f"{anc}: is a dangling symbolic link")
     if not stat.S_ISDIR(st.st_mode):
-        raise _Fail(f"cannot create it: {anc} is a {describe_kind(st.st_mode)}, not a folder")
+        raise _Fail(f"{path}: cannot create it: {anc} is a {describe_kind(st.st_mode)}")
     if not os.access(anc, os.W_OK | os.X_OK):
-        raise _Fail(f"cannot create it: folder {anc} is not writable")
+        raise _Fail(f"{path}: cannot create it: folder {anc} is not writable")
 
 
 def _lookup(text: str, *, must_exist: str = "") -> tuple[Path, os.stat_result | None]:
@@ -192,7 +196,7 @@ def _lookup(text: str, *, must_exist: str = "") -> tuple[Path, os.stat_result | 
         if must_exist:
             raise _Fail(f"{text}: no such {must_exist}")
         if path.is_symlink():
-            raise _Fail(f"{text} is a dangling symbolic link")
+            raise _Fail(f"{text}: is a dangling symbolic link")
         _creatable(path)
     return path, st
 
@@ -200,16 +204,16 @@ def _lookup(text: str, *, must_exist: str = "") -> tuple[Path, os.stat_result | 
 def _readable_file(text: str, st, *, streams: str) -> None:
     mode = st.st_mode
     if stat.S_ISDIR(mode):
-        raise _Fail(f"{text} is a folder, not a file")
+        raise _Fail(f"{text}: is a folder, not a file")
     if not (stat.S_ISREG(mode) or stat.S_ISFIFO(mode) or stat.S_ISCHR(mode)):
-        raise _Fail(f"{text} is a {describe_kind(mode)}; {streams}")
+        raise _Fail(f"{text}: is a {describe_kind(mode)}; {streams}")
 
 
 def _folder(text: str, st, access: int, what: str) -> None:
     if not stat.S_ISDIR(st.st_mode):
-        raise _Fail(f"{text} is a {describe_kind(st.st_mode)}, not a folder")
+        raise _Fail(f"{text}: is a {describe_kind(st.st_mode)}, not a folder")
     if not os.access(text, access):
-        raise _Fail(f"folder {text} is not {what}")
+        raise _Fail(f"{text}: folder is not {what}")
 
 
 def output_dir(text: str) -> Path:
@@ -227,7 +231,7 @@ def output_file(text: str) -> Path:
         return path
     _readable_file(text, st, streams="give a file, a FIFO or /dev/stdout")
     if not os.access(path, os.W_OK):
-        raise _Fail(f"{text} is not writable")
+        raise _Fail(f"{text}: is not writable")
     if stat.S_ISREG(st.st_mode):
         _creatable(Path(os.path.realpath(path)))  # the atomic replace writes beside it
     return path
@@ -238,7 +242,7 @@ def input_file(text: str) -> Path:
     path, st = _lookup(text, must_exist="file")
     _readable_file(text, st, streams="not a file")
     if not os.access(path, os.R_OK):
-        raise _Fail(f"{text} is not readable")
+        raise _Fail(f"{text}: is not readable")
     return path
 
 
@@ -265,6 +269,8 @@ def one_line_error(message: str) -> str:
     m = _ARGUMENT.match(message)
     if m:
         name = m["name"].split("/")[-1]  # "-s/--seed" -> "--seed"
+        if not name.startswith("-") and not m["reason"].startswith(("invalid", "expected")):
+            return m["reason"]  # a positional path: its reason starts with the path itself
         return f"{name}: {m['reason']}"
     for head, reason in (
         ("the following arguments are required: ", "required, not given"),

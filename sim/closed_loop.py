@@ -79,6 +79,47 @@ class ClosedLoopConfig:
         return int(round(self.control_period_s / self.plant.dt_s))
 
 
+#: Ranges of the config's numbers: ``(lo, hi, lo_open)``; any other float of [plant] must be
+#: finite and >= 0 (masses, lengths, limits), any other of [disturbance] finite.
+_RANGES = {
+    "loop.control_period_s": (0.0, 1.0, True),
+    "loop.t_end_s": (0.0, 3600.0, True),
+    "loop.angle_noise_deg": (0.0, 45.0, False),
+    "loop.rate_noise_deg_s": (0.0, 1000.0, False),
+    "loop.rate_gain_s": (0.0, 10.0, False),
+    "loop.input_gain": (0.0, 100.0, True),
+    "loop.diverged_deg": (0.0, 90.0, True),
+    "plant.dt_s": (0.0, 0.1, True),
+    "plant.rotor_kv_rpm_v": (0.0, math.inf, True),
+    "plant.battery_v": (0.0, math.inf, True),
+    "plant.rotor_thrust_kgf": (0.0, math.inf, True),
+    "plant.arm_radius_m": (0.0, math.inf, True),
+    "plant.rotor_time_constant_s": (0.0, math.inf, True),
+    "plant.liquid_density_kg_l": (0.0, math.inf, True),
+    "disturbance.step_dtheta_deg": (-45.0, 45.0, False),
+    "disturbance.step_dphi_deg": (-45.0, 45.0, False),
+    "disturbance.arm_kg": (0.0, math.inf, False),
+    "disturbance.arm_reach_m": (0.0, math.inf, False),
+    "disturbance.arm_start_s": (0.0, 3600.0, False),
+    "disturbance.arm_move_s": (0.0, 3600.0, True),
+    "disturbance.slosh_eta0_deg": (-90.0, 90.0, False),
+}
+
+
+def _check_value(name: str, value) -> None:
+    """ConfigError ``NAME: reason`` unless ``value`` is finite and within its range."""
+    if isinstance(value, bool):
+        return
+    if not math.isfinite(value):
+        raise ConfigError(f"{name}: must be a finite number, got {value}")
+    lo, hi, lo_open = _RANGES.get(
+        name, (0.0 if name.startswith("plant.") else -math.inf, math.inf, False)
+    )
+    if (value <= lo if lo_open else value < lo) or value > hi:
+        low = f"{'(' if lo_open else '['}{lo:g}"
+        raise ConfigError(f"{name}: {value:g} is outside {low}, {hi:g}]")
+
+
 def _apply_section(obj, values: dict, where: str):
     known = {f.name: f for f in fields(obj)}
     out = {}
@@ -90,6 +131,7 @@ def _apply_section(obj, values: dict, where: str):
             value, int | float | bool
         ):
             raise ConfigError(f"{where}.{key}: expected a {type(cur).__name__}")
+        _check_value(f"{where}.{key}", value)
         out[key] = type(cur)(value)
     return replace(obj, **out)
 
@@ -101,14 +143,22 @@ def load_closed_loop_config(path: str | Path | None) -> ClosedLoopConfig:
         return cfg
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ConfigError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a folder, not a config file") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: not UTF-8 text (byte {exc.start})") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
     for key in data:
         if key not in ("loop", "plant", "disturbance"):
             raise ConfigError(f"{path}: {key}: unknown section (loop, plant, disturbance)")
+        if not isinstance(data[key], dict):
+            raise ConfigError(f"{path}: {key}: expected a [{key}] table")
     try:
         plant = _apply_section(cfg.plant, data.get("plant", {}), "plant")
         dist = _apply_section(cfg.disturbance, data.get("disturbance", {}), "disturbance")

@@ -11,11 +11,11 @@ import csv
 import io
 import json
 import math
-import os
 from pathlib import Path
 
 import numpy as np
 
+from golden.atomic_write import write_bytes_atomic
 from sim.closed_loop import SETTLE_BAND_DEG, Trace
 from sim.plant import ROTOR_NAMES
 
@@ -23,10 +23,7 @@ __all__ = ["controller_run", "write_run", "plot_run", "json_metrics", "format_me
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
+    write_bytes_atomic(path, data)
 
 
 def controller_run(

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from golden.atomic_write import atomic_path
 from golden.errors import UserError
 
 __all__ = ["build_core", "run_rtl_loop", "closed_loop_with_rtl", "trace_to_npz", "trace_from_npz"]
@@ -70,9 +71,8 @@ def trace_to_npz(path, trace, raw_columns, raw_rows) -> None:
         "disturbance": trace.disturbance,
         "raw_columns": list(raw_columns),
     }
-    tmp = Path(str(path) + ".tmp.npz")
-    np.savez(tmp, raw_rows=raw_rows, meta=json.dumps(meta), **arrays)
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        np.savez(tmp, raw_rows=raw_rows, meta=json.dumps(meta), **arrays)
 
 
 def trace_from_npz(path):

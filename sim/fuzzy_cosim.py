@@ -34,8 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
+from golden.atomic_write import write_text_atomic
 from golden.fixed import FixedModel
-from hw.emit import sha256_bytes, sv_ports, sv_text, write_text_atomic
+from hw.emit import sha256_bytes, sv_ports, sv_text
 from sim.harness import Layout, build_stream_harness, run_stream_harness
 from sim.runner import DEFAULT_BUILD_ROOT, CocotbResults, run_cocotb
 

@@ -21,6 +21,7 @@ nothing).
 from __future__ import annotations
 
 import os
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,6 +64,21 @@ def directed_raw(spec, constants) -> np.ndarray:
     return np.concatenate([t4, crit]) if len(t4) else crit
 
 
+def _counted(shards, total: int, progress):
+    """The shards, calling ``progress(done, total)`` after each chunk any of them yields."""
+    lock = threading.Lock()
+    done = [0]
+
+    def count(shard):
+        for start, x in shard:
+            yield start, x
+            with lock:
+                done[0] += len(x)
+                progress(done[0], total)
+
+    return [count(shard) for shard in shards]
+
+
 def _chunked(x: np.ndarray, start: int, chunk: int):
     for k in range(0, len(x), chunk):
         yield start + k, x[k : k + chunk]
@@ -80,8 +96,11 @@ def verify(
     backpressure_pct: int = 0,
     plant_lsb: bool = False,
     max_report: int = 10,
+    progress=None,
 ) -> VerifyRun:
-    """Cosimulate the RTL of ``config_path`` against golden/ (see the module docstring)."""
+    """Cosimulate the RTL of ``config_path`` against golden/ (see the module docstring).
+
+    ``progress(done, total)`` (optional) is called as input chunks go to the harness."""
     spec = load_spec(spec_path)
     config = load_fixed_config(config_path, spec)
     constants = build_constants(spec, config)
@@ -106,6 +125,9 @@ def verify(
             _chunked(x[a:b], int(a), chunk) for a, b in zip(bounds[:-1], bounds[1:], strict=True)
         ]
         vector_set = f"directed ({len(directed)}) + random ({count}, seed {seed})"
+    if progress is not None:
+        total = total if exhaustive else len(x)
+        shards = _counted(shards, total, progress)
     report = harness_check_sharded(
         dut,
         shards,

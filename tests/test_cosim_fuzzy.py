@@ -234,9 +234,9 @@ def test_cli_cosim_reports_a_planted_bug_and_fails():
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["--count", "0"], "--count: '0' is not a positive integer"),
+        (["--count", "0"], "--count: 0: pair count must be in [1, 1000000000]"),
         (["--count", "5", "--exhaustive"], "--count and --exhaustive: give one of them"),
-        (["--idle", "99"], "--idle: 99 is not a percentage in 0..95"),
+        (["--idle", "99"], "--idle: 99: percentage must be in [0, 95]"),
     ],
 )
 def test_cli_cosim_user_errors(args, message):

@@ -324,11 +324,12 @@ def test_cli_json_keys(capsys):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["--turns", "0"], "--turns: the number of turns must be >= 1, got 0"),
-        (["--turns", "-3"], "--turns: the number of turns must be >= 1, got -3"),
-        (["--turns", "4.5"], "--turns: expected a whole number of turns, got '4.5'"),
+        (["--turns", "0"], "--turns: 0: number of turns must be in [1, 10000000]"),
+        (["--turns", "-3"], "--turns: -3: number of turns must be in [1, 10000000]"),
+        (["--turns", "4.5"], "--turns: '4.5' is not a whole number"),
         (["--field-uT", "1e6"], "--field-uT: 1e+06 uT would put 2.3e+03 T in the core"),
-        (["--field-uT", "abc"], "--field-uT: expected a number of microtesla, got 'abc'"),
+        (["--field-uT", "abc"], "--field-uT: 'abc' is not a number"),
+        (["--field-uT", "nan"], "--field-uT: 'nan': must be a finite number"),
     ],
 )
 def test_cli_errors_one_line_exit_2(capsys, argv, fragment):

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from golden.errors import UserError
+from golden.atomic_write import atomic_path
 from golden.quant_report.field import ErrorField
 
 __all__ = ["plot_heatmap", "plot_heatmaps", "plot_histogram", "plot_surfaces", "plot_pareto"]
@@ -30,13 +30,9 @@ def _plt():
 def _save(fig, path) -> Path:
     plt = _plt()
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp.png")
     try:
-        fig.savefig(tmp, format="png", metadata={"Software": None})
-        tmp.replace(path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise UserError(f"{path}: cannot write: {exc.strerror or exc}") from None
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format="png", metadata={"Software": None})
     finally:
         plt.close(fig)
     return path

@@ -15,6 +15,7 @@ import os
 import platform
 from pathlib import Path
 
+from golden.atomic_write import write_bytes_atomic
 from golden.errors import UserError
 from golden.vectors.sets import VectorParams, VectorSet
 from golden.vectors.writers import FILE_FORMATS, FORMAT_VERSION, render_all
@@ -100,9 +101,7 @@ def build_manifest(vs: VectorSet, files: dict[str, bytes]) -> dict:
 
 
 def _write_atomic(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
+    write_bytes_atomic(path, data)
 
 
 def write_vector_set(vs: VectorSet, out_dir) -> Path:

@@ -38,6 +38,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from golden.atomic_write import write_text_atomic
 from golden.errors import UserError
 from golden.vision.image_io import write_png
 
@@ -308,9 +309,16 @@ def draw_curb_scene(
 
 
 def generate_dataset(
-    out_dir: str | Path, *, count: int, seed: int, width: int = 640, height: int = 360
+    out_dir: str | Path,
+    *,
+    count: int,
+    seed: int,
+    width: int = 640,
+    height: int = 360,
+    progress=None,
 ) -> Path:
-    """Write ``count`` images ``curb_NNNN.png`` and ``labels.json`` into ``out_dir``."""
+    """Write ``count`` images ``curb_NNNN.png`` and ``labels.json`` into ``out_dir``;
+    ``progress(k)`` (optional) is called after image ``k`` (1-based)."""
     if count < 1:
         raise UserError(f"--count {count}: must be at least 1")
     if width < 160 or height < 90:
@@ -323,6 +331,8 @@ def generate_dataset(
         name = f"curb_{i:04d}.png"
         write_png(out / name, scene.image)
         images.append({"image": name, **scene.label})
+        if progress is not None:
+            progress(i + 1)
     labels = {
         "generator": "octofuzz dataset curb",
         "version": GENERATOR_VERSION,
@@ -333,9 +343,7 @@ def generate_dataset(
         "images": images,
     }
     path = out / "labels.json"
-    tmp = path.with_name("labels.json.tmp")
-    tmp.write_text(json.dumps(labels, indent=1) + "\n")
-    tmp.replace(path)
+    write_text_atomic(path, json.dumps(labels, indent=1) + "\n")
     return path
 
 

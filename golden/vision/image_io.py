@@ -3,12 +3,21 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
+import struct
 from pathlib import Path
 
 import cv2
 import numpy as np
 
+from golden.atomic_write import write_bytes_atomic
 from golden.errors import UserError
+from golden.memory import require_memory
+
+#: Bytes per pixel the front-end holds for one image (uint8 BGR, float32 grey, filter
+#: planes and their float32 copies), for the memory check before decoding.
+BYTES_PER_PIXEL = 64
 
 __all__ = ["read_bgr", "to_gray", "write_png"]
 
@@ -26,12 +35,47 @@ def read_bgr(path: str | Path) -> np.ndarray:
         raise UserError(f"{p}: cannot read: {exc.strerror or exc}") from None
     if data.size == 0:
         raise UserError(f"{p}: empty file, not an image")
-    image = cv2.imdecode(data, cv2.IMREAD_COLOR)
+    _check_png_size(p, data)
+    try:
+        with _quiet_stderr():
+            image = cv2.imdecode(data, cv2.IMREAD_COLOR)
+    except cv2.error as exc:
+        reason = str(exc).strip().splitlines()[-1] if str(exc).strip() else "decoder error"
+        if "CV_IO_MAX_IMAGE_PIXELS" in reason:
+            reason = "more pixels than OpenCV decodes (2^30)"
+        raise UserError(f"{p}: cannot decode: {reason}") from None
     if image is None:
         raise UserError(f"{p}: not an image OpenCV can decode (PNG, JPEG, BMP, TIFF, ...)")
     if image.shape[0] < 16 or image.shape[1] < 16:
         raise UserError(f"{p}: image is {image.shape[1]}x{image.shape[0]}, need at least 16x16")
     return image
+
+
+def _check_png_size(p: Path, data: np.ndarray) -> None:
+    """A PNG header's size, refused before decoding if the image would not fit in memory."""
+    head = data[:24].tobytes()
+    if len(head) == 24 and head[:8] == b"\x89PNG\r\n\x1a\n" and head[12:16] == b"IHDR":
+        w, h = struct.unpack(">II", head[16:24])
+        require_memory(f"{p}", float(w) * h * BYTES_PER_PIXEL, f"a {w}x{h} image")
+
+
+@contextlib.contextmanager
+def _quiet_stderr():
+    """Silence file descriptor 2 while a C decoder runs: libpng prints its own warnings
+    there, beside the one-line error this module raises."""
+    try:
+        saved = os.dup(2)
+    except OSError:
+        yield
+        return
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 2)
+        os.close(devnull)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
 
 
 def to_gray(image_bgr: np.ndarray) -> np.ndarray:
@@ -46,11 +90,7 @@ def to_gray(image_bgr: np.ndarray) -> np.ndarray:
 def write_png(path: str | Path, image_bgr: np.ndarray) -> Path:
     """Write a PNG atomically (temporary file, then rename)."""
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
     ok, buf = cv2.imencode(".png", image_bgr)
     if not ok:
         raise UserError(f"{p}: PNG encoding failed")
-    tmp = p.with_name(p.name + ".tmp")
-    tmp.write_bytes(buf.tobytes())
-    tmp.replace(p)
-    return p
+    return write_bytes_atomic(p, buf.tobytes())

@@ -13,6 +13,7 @@ import json
 import time
 from pathlib import Path
 
+from golden.atomic_write import atomic_path
 from golden.errors import UserError
 from golden.vision.annotate import annotate
 from golden.vision.dataset import load_labels
@@ -33,20 +34,26 @@ def evaluate_set(
     params: VisionParams = DEFAULT_PARAMS,
     *,
     keep_failures: int = 0,
+    progress=None,
 ):
     """Run every method on every labelled image: (labels, {method: MethodScore},
-    {method: [result json]}, {method: [(score, annotated png)]}, seconds per method)."""
+    {method: [result json]}, {method: [(score, annotated png)]}, seconds per method).
+    ``progress(k, total)`` (optional) is called after each (method, image)."""
     data = Path(data_dir)
     labels = load_labels(data)
     scores, results, failures, seconds = {}, {}, {}, {}
     images = {}
     for entry in labels["images"]:
         images[entry["image"]] = read_bgr(data / entry["image"])
+    done, total = 0, len(methods) * len(labels["images"])
     for m in methods:
         ms = MethodScore(m)
         res, fails = [], []
         t0 = time.perf_counter()
         for entry in labels["images"]:
+            done += 1
+            if progress is not None:
+                progress(done, total)
             r = analyse_image(images[entry["image"]], m, params)
             js = r.to_json(entry["image"])
             s = score_image(entry, js)
@@ -106,10 +113,11 @@ def _confusion_png(path: Path, method: str, conf: dict) -> None:
     ax.set_ylabel("true class")
     ax.set_title(f"blocks, method {method}")
     fig.tight_layout()
-    tmp = path.with_name(path.name + ".tmp.png")
-    fig.savefig(tmp)
-    plt.close(fig)
-    tmp.replace(path)
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format="png")
+    finally:
+        plt.close(fig)
 
 
 def write_report(
@@ -118,10 +126,11 @@ def write_report(
     methods=METHODS,
     params: VisionParams = DEFAULT_PARAMS,
     max_failures: int = 8,
+    progress=None,
 ) -> dict:
     """Evaluate and write the report files; returns the summary dict (also report.json)."""
     labels, scores, results, failures, seconds = evaluate_set(
-        data_dir, methods, params, keep_failures=max_failures
+        data_dir, methods, params, keep_failures=max_failures, progress=progress
     )
     if not labels["images"]:
         raise UserError(f"{Path(data_dir) / 'labels.json'}: images: empty set")

@@ -4,43 +4,60 @@
 from __future__ import annotations
 
 from golden.errors import UserError
+from octofuzz.options import JOBS, SEED, integer
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "PAIRS_PER_S", "BYTES_PER_PAIR", "MAX_COUNT"]
 
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 1:
-        raise UserError(f"--count: {text!r} is not a positive integer")
-    return value
-
-
-def _percent(name: str, value: int) -> int:
-    if not 0 <= value <= 95:
-        raise UserError(f"--{name}: {value} is not a percentage in 0..95")
-    return value
+#: Input pairs per second of the harness on 2 cores (docs/cosim.md: 2^24 pairs x 2 configs
+#: in 2 min 54 s), for the run-time estimate.
+PAIRS_PER_S = 190_000
+#: Memory per random pair held at once: the int64 inputs and the golden model's outputs,
+#: flags and raw words (rounded up), for the check before allocating.
+BYTES_PER_PAIR = 96
+#: Most random pairs one run takes (about 1.5 h at PAIRS_PER_S).
+MAX_COUNT = 10**9
 
 
 def run(args) -> int:
+    from golden.fixed import load_fixed_config
+    from golden.memory import require_memory
+    from golden.spec_loader import load_spec
+    from octofuzz.progress import Progress, announce
     from sim.fuzzy_verify import verify
 
     if args.exhaustive and args.count is not None:
         raise UserError("--count and --exhaustive: give one of them, not both")
-    count = _positive(args.count) if args.count is not None else 100_000
-    run_ = verify(
-        args.spec,
-        args.fixed,
-        count=count,
-        exhaustive=args.exhaustive,
-        seed=args.seed,
-        jobs=args.jobs,
-        idle_pct=_percent("idle", args.idle),
-        backpressure_pct=_percent("backpressure", args.backpressure),
-        plant_lsb=args.plant_lsb,
-    )
+    count = args.count if args.count is not None else 100_000
+    spec = load_spec(args.spec)
+    config = load_fixed_config(args.fixed, spec)
+    if args.exhaustive:
+        bits = sum(f.width for f in config.input_formats)
+        total = 2**bits
+        announce(
+            f"exhaustive cosimulation of 2^{bits} pairs",
+            total / PAIRS_PER_S,
+            yes=args.yes,
+            field="--exhaustive",
+        )
+    else:
+        total = count
+        require_memory("--count", count * BYTES_PER_PAIR, f"{count:,} random pairs")
+        announce(
+            f"cosimulation of {count:,} pairs", count / PAIRS_PER_S, yes=args.yes, field="--count"
+        )
+    with Progress("cosim", total) as bar:
+        run_ = verify(
+            args.spec,
+            args.fixed,
+            count=count,
+            exhaustive=args.exhaustive,
+            seed=args.seed,
+            jobs=args.jobs,
+            idle_pct=args.idle,
+            backpressure_pct=args.backpressure,
+            plant_lsb=args.plant_lsb,
+            progress=lambda k, n: (setattr(bar, "total", n), bar(k)),
+        )
     rep = run_.report
     print(f"spec         {run_.spec_name}")
     print(f"fixed        {args.fixed} ({run_.architecture})")
@@ -68,19 +85,22 @@ def register(tree) -> None:
     p.add_argument("--fixed", required=True, help="fixed-point config TOML")
     p.add_argument(
         "--count",
+        type=integer(1, MAX_COUNT, what="pair count"),
         default=None,
         help="random input pairs beside the directed set (default 100000)",
     )
     p.add_argument(
         "--exhaustive", action="store_true", help="every input combination of the config"
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of the random vectors (default 0)")
-    p.add_argument("--jobs", type=int, default=None, help="harness processes (default 2)")
-    p.add_argument("--idle", type=int, default=0, help="%% of cycles the source idles")
-    p.add_argument("--backpressure", type=int, default=0, help="%% of cycles the sink stalls")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the random vectors (default 0)")
+    p.add_argument("--jobs", type=JOBS, default=None, help="harness processes (default 2)")
+    percent = integer(0, 95, what="percentage")
+    p.add_argument("--idle", type=percent, default=0, help="%% of cycles the source idles")
+    p.add_argument("--backpressure", type=percent, default=0, help="%% of cycles the sink stalls")
     p.add_argument(
         "--plant-lsb",
         action="store_true",
         help="self-check: give golden/ one constant off by one LSB; must report mismatches",
     )
+    p.add_argument("--yes", action="store_true", help="start a run estimated over 4 hours")
     p.set_defaults(func=run)

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
-from golden.errors import UserError
 from golden.harvester import (
     evaluate,
     format_report,
@@ -14,22 +14,16 @@ from golden.harvester import (
     paper_candidates,
     with_overrides,
 )
+from octofuzz.options import finite_float, integer, output_dir
 
 __all__ = ["register", "run"]
 
 
-def _parse_turns(text: str) -> int:
-    try:
-        return int(text, 10)
-    except ValueError:
-        raise UserError(f"--turns: expected a whole number of turns, got {text!r}") from None
-
-
-def _parse_field(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        raise UserError(f"--field-uT: expected a number of microtesla, got {text!r}") from None
+#: Most turns one coil can be given (a 10^7-turn coil is already kilometres of wire).
+MAX_TURNS = 10**7
+#: Largest external field (uT) accepted on the command line (the spec's core then limits it
+#: to its linear range): 1 T.
+MAX_FIELD_UT = 1e6
 
 
 def _finite_or_none(value):
@@ -53,15 +47,16 @@ def _paper_check(spec) -> str:
 
 def run(args) -> int:
     spec = load_harvester_spec(args.spec)
-    turns = None if args.turns is None else _parse_turns(args.turns)
-    field = None if args.field_uT is None else _parse_field(args.field_uT)
-    spec = with_overrides(spec, turns=turns, field_uT=field)
+    spec = with_overrides(spec, turns=args.turns, field_uT=args.field_uT)
     report = evaluate(spec)
     written = []
     if args.plot is not None:
-        from golden.harvester_plots import write_plots
+        from golden.atomic_write import atomic_folder
+        from golden.harvester_plots import TURNS_PNG, write_plots
 
-        written = write_plots(spec, args.plot)
+        out = Path(args.plot)
+        with atomic_folder(out, field="--plot", owned=(TURNS_PNG,)) as tmp:
+            written = [out / p.relative_to(tmp) for p in write_plots(spec, tmp)]
     if args.json:
         data = {k: _finite_or_none(v) for k, v in report.to_json_dict().items()}
         if written:
@@ -88,18 +83,26 @@ def register(tree) -> None:
         metavar="FILE",
         help="harvester TOML or built-in name (default: harvester-paper)",
     )
-    parser.add_argument("--turns", metavar="N", help="number of turns (overrides [coil] turns)")
+    parser.add_argument(
+        "--turns",
+        type=integer(1, MAX_TURNS, what="number of turns"),
+        metavar="N",
+        help="number of turns (overrides [coil] turns)",
+    )
     parser.add_argument(
         "--field-uT",
         dest="field_uT",
+        type=finite_float(0.0, MAX_FIELD_UT, lo_open=True, unit="uT"),
         metavar="B",
         help="external RMS flux density in uT (overrides [field])",
     )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     parser.add_argument(
         "--plot",
+        type=output_dir,
         metavar="DIR",
-        help="also write fig3_voltage_vs_turns.png and voltage_vs_field.png to DIR",
+        help="also write fig3_voltage_vs_turns.png and voltage_vs_field.png to DIR (the "
+        "folder replaced whole)",
     )
     parser.add_argument(
         "--paper-check",

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from octofuzz.options import input_dir, integer, output_dir
+
 __all__ = ["register", "run"]
 
 
@@ -14,11 +16,13 @@ def register(tree) -> None:
     p.add_argument(
         "--data",
         required=True,
+        type=input_dir,
         metavar="DIR",
         help="folder made by `octofuzz dataset curb` (images + labels.json)",
     )
     p.add_argument(
         "--out",
+        type=output_dir,
         default=None,
         metavar="DIR",
         help="report folder (default build/reports/vision/<data folder name>)",
@@ -26,7 +30,7 @@ def register(tree) -> None:
     p.add_argument("--method", choices=("gabor", "mexhat", "both"), default="both")
     p.add_argument(
         "--failures",
-        type=int,
+        type=integer(0, 1000, what="failure count"),
         default=8,
         metavar="N",
         help="failure examples (annotated PNG) kept per method (default 8)",
@@ -37,12 +41,23 @@ def register(tree) -> None:
 def run(args) -> int:
     from pathlib import Path
 
+    from golden.atomic_write import atomic_folder
     from golden.vision.params import METHODS
     from golden.vision.report import write_report
+    from octofuzz.progress import Progress
 
     out = Path(args.out) if args.out else Path("build/reports/vision") / Path(args.data).name
     methods = METHODS if args.method == "both" else (args.method,)
-    summary = write_report(args.data, out, methods, max_failures=args.failures)
+    with atomic_folder(out, field="--out", owned=("report.json",)) as tmp:
+        with Progress("report vision", 1) as bar:
+
+            def step(k: int, total: int) -> None:
+                bar.total = total
+                bar(k)
+
+            summary = write_report(
+                args.data, tmp, methods, max_failures=args.failures, progress=step
+            )
     print(f"{summary['images']} images from {args.data} (seed {summary['seed']})")
     head = f"{'method':8} {'intact@1st':>12} {'erased ok':>12} {'intact kept':>12}"
     print(head + "  (paper: 99 % / 97 %)")

@@ -3,7 +3,19 @@
 
 from __future__ import annotations
 
-__all__ = ["register", "run"]
+from pathlib import Path
+
+from octofuzz.options import output_dir
+
+__all__ = ["register", "run", "OWNED"]
+
+#: A folder holding this file was written by an earlier ``rtl``/``synth`` run (may be replaced).
+OWNED = ("manifest.json",)
+
+
+def shown(path: Path, tmp: Path, out: Path) -> Path:
+    """``path`` inside the temporary folder ``tmp`` as it is named once ``out`` is in place."""
+    return out / Path(path).relative_to(tmp)
 
 
 def register(tree) -> None:
@@ -27,7 +39,12 @@ def register(tree) -> None:
         metavar="HSPEC",
         help="Hopfield spec (path or built-in name); repeatable",
     )
-    p.add_argument("--out", default="build/rtl", help="output folder (default build/rtl)")
+    p.add_argument(
+        "--out",
+        type=output_dir,
+        default=Path("build/rtl"),
+        help="output folder, replaced whole when the run succeeds (default build/rtl)",
+    )
     p.add_argument(
         "--no-check",
         action="store_true",
@@ -37,18 +54,23 @@ def register(tree) -> None:
 
 
 def run(args) -> int:
+    from golden.atomic_write import atomic_folder
     from hw.build import build_rtl
 
-    build = build_rtl(args.spec, args.fixed, args.hopfield, args.out, check=not args.no_check)
+    out = Path(args.out)
+    with atomic_folder(out, field="--out", owned=OWNED) as tmp:
+        build = build_rtl(args.spec, args.fixed, args.hopfield, tmp, check=not args.no_check)
     for cb in build.cores:
         extra = ""
         if cb.kind == "fuzzy":
             extra = f" ({cb.architecture}, latency {cb.latency} clk, II {cb.ii} clk)"
-        print(f"{cb.sv}{extra}")
+        print(f"{shown(cb.sv, tmp, out)}{extra}")
         if cb.axil_top is not None:
-            print(f"{cb.axil_top} (AXI4-Lite top) + {cb.axil_regs}")
+            print(
+                f"{shown(cb.axil_top, tmp, out)} (AXI4-Lite top) + {shown(cb.axil_regs, tmp, out)}"
+            )
     print(
-        f"{build.out_dir}/octofuzz_regs.h, regmap.md, manifest.json "
+        f"{out}/octofuzz_regs.h, regmap.md, manifest.json "
         f"({len(build.files)} files)"
         + ("" if args.no_check else "; pyslang and verilator -Wall: clean")
     )

@@ -6,23 +6,45 @@ from __future__ import annotations
 import dataclasses
 import json
 import sys
+from pathlib import Path
+
+from octofuzz.options import SEED, duration, input_file, output_dir
 
 __all__ = ["register"]
+
+#: CPU seconds per simulated second, measured here (`time octofuzz sim closed-loop
+#: --controller fixed --disturbance step`: 3.5 s user for 10 s), for the run-time estimate.
+CPU_S_PER_SIM_S = 0.35
+#: Longest run (s): the config's own loop.t_end_s range.
+MAX_T_END_S = 3600.0
 
 CONTROLLERS = ("fuzzy", "fixed", "rtl", "pid")
 DEFAULT_FIXED = {"fixed": "paper-q", "rtl": "paper-q"}
 
 
 def _config(args):
+    from golden.errors import UserError
+    from octofuzz.progress import announce
     from sim.closed_loop import load_closed_loop_config
 
     cfg = load_closed_loop_config(args.config)
     if args.t_end is not None:
-        if args.t_end <= 0:
-            from golden.errors import UserError
-
-            raise UserError(f"--t-end {args.t_end}: must be > 0")
         cfg = dataclasses.replace(cfg, t_end_s=args.t_end)
+    disturbances = [args.disturbance] if getattr(args, "disturbance", None) else ["arm"]
+    onset = cfg.disturbance.arm_start_s if "arm" in disturbances else 0.0
+    if cfg.t_end_s <= onset:
+        field = "--t-end" if args.t_end is not None else f"{cfg.source}: loop.t_end_s"
+        raise UserError(
+            f"{field}: {cfg.t_end_s:g} s ends before the arm disturbance starts "
+            f"(disturbance.arm_start_s = {onset:g} s); nothing would be measured"
+        )
+    runs = 1 if getattr(args, "disturbance", None) else 12
+    announce(
+        f"{runs} closed-loop run(s) of {cfg.t_end_s:g} s",
+        runs * cfg.t_end_s * CPU_S_PER_SIM_S,
+        yes=True,
+        field="--t-end",
+    )
     if getattr(args, "noise", False):
         cfg = dataclasses.replace(
             cfg,
@@ -48,6 +70,8 @@ def _run_sim(args) -> int:
         label += f", {fixed}"
     label += ")" if spec is not None else ""
     if args.out:
+        from golden.atomic_write import atomic_folder
+
         info = {
             "controller": args.controller,
             "spec": spec,
@@ -58,7 +82,11 @@ def _run_sim(args) -> int:
             "config": cfg.source,
         }
         title = f"{label}, disturbance {args.disturbance}"
-        paths = write_run(args.out, tr, met, title=title, info=info)
+        out = Path(args.out)
+        with atomic_folder(out, field="--out", owned=("metrics.json",)) as tmp:
+            paths = [
+                out / p.relative_to(tmp) for p in write_run(tmp, tr, met, title=title, info=info)
+            ]
     if args.json:
         print(json.dumps(json_metrics(met)))
     else:
@@ -70,10 +98,14 @@ def _run_sim(args) -> int:
 
 
 def _run_report(args) -> int:
+    from golden.atomic_write import atomic_folder
     from sim.closed_loop_report import build_report
 
     cfg = _config(args)
-    text, results = build_report(cfg, args.out, include_rtl=not args.no_rtl, seed=args.seed)
+    out = Path(args.out)
+    with atomic_folder(out, field="--out", owned=("summary.json",)) as tmp:
+        text, results = build_report(cfg, tmp, include_rtl=not args.no_rtl, seed=args.seed)
+    text = text.replace(str(tmp), str(out))
     print(text)
     if any(r["rtl_words_equal_fixed"] is False for r in results):
         print("octofuzz: RTL-in-the-loop words differ from the fixed-point loop", file=sys.stderr)
@@ -84,12 +116,19 @@ def _run_report(args) -> int:
 def _common(p):
     p.add_argument(
         "--config",
+        type=input_file,
         metavar="TOML",
         help="closed-loop config overriding the defaults "
         "([loop], [plant], [disturbance]; see docs/closed-loop.md)",
     )
-    p.add_argument("--t-end", type=float, default=None, metavar="S", help="run length, s")
-    p.add_argument("--seed", type=int, default=0, help="sensor-noise seed (default 0)")
+    p.add_argument(
+        "--t-end",
+        type=duration(0.0, MAX_T_END_S),
+        default=None,
+        metavar="S",
+        help=f"run length, s (0 < S <= {MAX_T_END_S:g}; after the disturbance onset)",
+    )
+    p.add_argument("--seed", type=SEED, default=0, help="sensor-noise seed (default 0)")
     p.add_argument(
         "--noise",
         action="store_true",
@@ -121,7 +160,12 @@ def register(tree) -> None:
         metavar="CONFIG",
         help="fixed-point config for fixed and rtl (default paper-q)",
     )
-    p.add_argument("--out", metavar="DIR", help="write timeseries.csv, plot.png, metrics.json")
+    p.add_argument(
+        "--out",
+        type=output_dir,
+        metavar="DIR",
+        help="write timeseries.csv, plot.png, metrics.json (the folder replaced whole)",
+    )
     p.add_argument(
         "--json",
         action="store_true",
@@ -134,7 +178,9 @@ def register(tree) -> None:
         ("report", "closed-loop"),
         help="every controller against every disturbance, beside the paper's claims",
     )
-    r.add_argument("--out", default="build/reports/closed-loop", metavar="DIR")
+    r.add_argument(
+        "--out", type=output_dir, default=Path("build/reports/closed-loop"), metavar="DIR"
+    )
     r.add_argument("--no-rtl", action="store_true", help="skip the Verilator runs")
     _common(r)
     r.set_defaults(func=_run_report)

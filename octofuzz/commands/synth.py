@@ -4,6 +4,9 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
+
+from octofuzz.options import JOBS, output_dir
 
 __all__ = ["register", "run"]
 
@@ -29,23 +32,30 @@ def register(tree) -> None:
         metavar="HSPEC",
         help="Hopfield spec (repeatable)",
     )
-    p.add_argument("--out", default="build/synth", help="work folder (default build/synth)")
+    p.add_argument(
+        "--out",
+        type=output_dir,
+        default=Path("build/synth"),
+        help="RTL + synth.txt/json, replaced whole when the run succeeds (default build/synth)",
+    )
     p.add_argument("--axil", action="store_true", help="also map each AXI4-Lite top")
-    p.add_argument("--jobs", type=int, default=2, help="parallel Yosys runs (default 2)")
+    p.add_argument("--jobs", type=JOBS, default=2, help="parallel Yosys runs (default 2)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
+    from golden.atomic_write import atomic_folder
     from hw.build import build_rtl
-    from hw.emit import write_text_atomic
     from hw.synth import format_table, report_dict, synth_cores
+    from octofuzz.commands.rtl import OWNED
 
-    build = build_rtl(args.spec, args.fixed, args.hopfield, args.out)
-    results = synth_cores(build, include_axil=args.axil, jobs=args.jobs)
-    table = format_table(results)
+    # each run builds and synthesises in its own temporary folder: two runs at once in one
+    # checkout do not share files; the last to finish leaves its whole folder in place
+    with atomic_folder(args.out, field="--out", owned=OWNED) as tmp:
+        build = build_rtl(args.spec, args.fixed, args.hopfield, tmp)
+        results = synth_cores(build, include_axil=args.axil, jobs=args.jobs)
+        table = format_table(results)
+        (tmp / "synth.txt").write_text(table + "\n")
+        (tmp / "synth.json").write_text(json.dumps(report_dict(results), indent=2) + "\n")
     print(table)
-    write_text_atomic(build.out_dir / "synth.txt", table + "\n")
-    write_text_atomic(
-        build.out_dir / "synth.json", json.dumps(report_dict(results), indent=2) + "\n"
-    )
     return 0

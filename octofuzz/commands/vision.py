@@ -6,12 +6,19 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from octofuzz.options import input_file, integer, output_dir
+
 __all__ = ["register", "run"]
 
 
 def register(tree) -> None:
     p = tree.add(("vision",), help="find the curb blocks in an image and decide what to repaint")
-    p.add_argument("image", metavar="IMAGE", help="photograph of a painted curb (PNG, JPEG, ...)")
+    p.add_argument(
+        "image",
+        metavar="IMAGE",
+        type=input_file,
+        help="photograph of a painted curb (PNG, JPEG, ...)",
+    )
     p.add_argument(
         "--method",
         choices=("gabor", "mexhat"),
@@ -20,13 +27,15 @@ def register(tree) -> None:
     )
     p.add_argument(
         "--out",
-        default="build/vision",
+        type=output_dir,
+        default=Path("build/vision"),
         metavar="DIR",
-        help="folder for the annotated PNG (default build/vision)",
+        help="folder for the annotated PNG, written whole (default build/vision; other "
+        "images' files there are kept)",
     )
     p.add_argument(
         "--work-width",
-        type=int,
+        type=integer(0, 16384, what="working width"),
         default=None,
         metavar="PX",
         help="columns of the working image (default 640; 0 = full resolution)",
