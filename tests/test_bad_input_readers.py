@@ -917,8 +917,8 @@ def test_vectors_verify_refuses_damaged_file(fuzzy_set, tmp_path, capsys, damage
 @pytest.mark.parametrize(
     ("arg", "field"),
     [
-        pytest.param("{d}/none", "DIR", id="vectors-verify-dir-missing"),
-        pytest.param("{d}/s.toml", "DIR", id="vectors-verify-dir-a-file"),
+        pytest.param("{d}/none", "/none: no such folder", id="vectors-verify-dir-missing"),
+        pytest.param("{d}/s.toml", "/s.toml: is a regular file", id="vectors-verify-dir-a-file"),
     ],
 )
 def test_vectors_verify_refuses_dir(tmp_path, capsys, arg, field):

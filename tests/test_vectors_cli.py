@@ -61,7 +61,7 @@ def test_hopfield_default_is_exhaustive(tmp_path, capsys):
         ),
         (
             ["--spec", "paper", "--fixed", "paper-q", "--count", "0", "--out", "X"],
-            "--count: 0: vector count must be in [1, 1.04858e+06]",
+            "--count: 0: vector count must be in [1, 1048576]",
         ),
         (
             ["--spec", "paper", "--fixed", "paper-q"],
@@ -89,7 +89,7 @@ def test_out_that_is_a_file_gives_one_line(tmp_path, capsys):
     argv = ["vectors", "--hopfield", "hopfield-paper", "--out", str(target)]
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert err.startswith(f"octofuzz: error: --out: {target} is a regular file, not a folder")
+    assert err.startswith(f"octofuzz: error: --out: {target}: is a regular file, not a folder")
     assert err.count("\n") == 1 and target.read_text() == "x"
 
 
