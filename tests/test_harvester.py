@@ -261,6 +261,25 @@ def test_missing_cross_section_is_one_line(tmp_path):
     assert str(exc.value) == f"{path}: core.cross_section_m2: missing (core cross-section A, m^2)"
 
 
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ("turns = 40000 ", "turn = 3\nturns = 40000 ", "coil.turn: unknown key (allowed: turns, "),
+        ("[line]", "[lines]\nx = 1\n[line]", "lines: unknown table (allowed: core, "),
+        ("turns = 40000 ", "turns = 10000000000 ", "coil.turns: must be in [1, 1e+09]"),
+        ("length_m = 0.40", "length_m = 1e300", "core.length_m: must be <= 1e+12"),
+    ],
+)
+def test_spec_unknown_keys_and_extreme_numbers_are_refused(tmp_path, old, new, message):
+    path = tmp_path / "h.toml"
+    text = PAPER_TOML.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(SpecError) as exc:
+        h.load_harvester_spec(path)
+    assert str(exc.value).startswith(f"{path}: {message}")
+
+
 def test_spec_field_beyond_saturation_rejected(tmp_path):
     path = tmp_path / "h.toml"
     text = PAPER_TOML.read_text().replace("flux_density_uT = 5.0", "flux_density_uT = 1e4")
