@@ -761,6 +761,17 @@ def _set_field(path, value):
     return edit
 
 
+def _widen_first_input(doc):
+    """One bit more for the first input field, its Q format and the word width: consistent
+    in itself, but not what the spec and config give."""
+    from golden.qformat import QFormat
+
+    field = doc["layout"]["inputs"][0]
+    q = QFormat.parse(field["q"])
+    field.update(width=field["width"] + 1, q=str(QFormat(q.signed, q.int_bits + 1, q.frac_bits)))
+    doc["layout"]["inputs_width"] += 1
+
+
 # (id, edit of the manifest document, field the error must name)
 MANIFEST_EDITS = [
     ("sha256-a-number", lambda d: _entry(d, "vectors.h").update(sha256=12345), "files[4].sha256"),
@@ -798,6 +809,7 @@ MANIFEST_EDITS = [
         "layout.inputs_width",
     ),
     ("layout-q-garbage", lambda d: d["layout"]["inputs"][0].update(q="Q9"), "layout.inputs[0].q"),
+    ("layout-edited-consistently", _widen_first_input, "layout"),
     (
         "layout-signed-string",
         lambda d: d["layout"]["inputs"][0].update(signed="yes"),
@@ -934,6 +946,7 @@ SUBSET = {
     "layout-width-edited",
     "layout-total-width-edited",
     "layout-q-garbage",
+    "layout-edited-consistently",
     "count-string",
     "seed-float",
     "kind-unknown",

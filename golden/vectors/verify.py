@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from golden.errors import InputDataError, UserError
-from golden.vectors.layout import WordLayout
+from golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
 from golden.vectors.manifest import GENERATOR, MANIFEST, params_of
 from golden.vectors.schema import validate_manifest
 from golden.vectors.sets import expected_raw_for, generate
@@ -432,11 +432,21 @@ def load_sources(
     if not _check_sources(report, mpath, manifest, params):
         raise InputDataError(report.problems[0])
     if params.kind == "fuzzy":
-        from golden.fixed import load_fixed_config
+        from golden.fixed import build_constants, load_fixed_config
         from golden.spec_loader import load_spec
 
         fis = load_spec(params.spec)
-        return manifest, fis, load_fixed_config(params.config, fis)
-    from golden.hopfield_spec import load_hopfield_spec
+        loaded = (manifest, fis, load_fixed_config(params.config, fis))
+        want = fuzzy_layouts(build_constants(fis, loaded[2]))
+    else:
+        from golden.hopfield_spec import load_hopfield_spec
 
-    return manifest, load_hopfield_spec(params.spec), None
+        loaded = (manifest, load_hopfield_spec(params.spec), None)
+        want = hopfield_layouts(loaded[1])
+    for stream, layout in zip(("inputs", "expected"), want, strict=True):
+        if WordLayout.from_list(manifest["layout"][stream]) != layout:
+            raise InputDataError(
+                f"{mpath}: layout.{stream}: not the word layout golden/ gives for this spec "
+                f"and config ({layout.describe()[:80]})"
+            )
+    return loaded
