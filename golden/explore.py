@@ -22,6 +22,7 @@ from __future__ import annotations
 import copy
 import csv
 import hashlib
+import io
 import itertools
 import json
 import math
@@ -58,6 +59,7 @@ __all__ = [
     "pareto_front",
     "minimal_candidates",
     "size_order",
+    "combination_count",
     "config_toml",
     "write_config",
     "format_table",
@@ -94,19 +96,45 @@ class Axis:
     values: tuple
 
 
+#: Values an integer parameter may take in a sweep (the fixed-point config's own limits are
+#: checked per config; these keep a typo such as 1000000000000 from allocating anything).
+INT_PARAM_RANGES = {"samples": (2, 65536), "lanes": (1, 65536)}
+_WIDTH_RANGE = (1, MAX_WIDTH)  # the widest word golden/qformat.py models
+_FRAC_RANGE = (0, MAX_WIDTH)
+#: Most values one ``--vary`` axis may list.
+MAX_AXIS_VALUES = 4096
+
+
+def _int_range(name: str) -> tuple[int, int]:
+    if name in INT_PARAM_RANGES:
+        return INT_PARAM_RANGES[name]
+    return _WIDTH_RANGE if name.endswith(".width") else _FRAC_RANGE
+
+
 def _int_values(name: str, text: str) -> tuple[int, ...]:
-    m = re.fullmatch(r"\s*(-?\d+)\s*:\s*(-?\d+)\s*(?::\s*(\d+)\s*)?", text)
+    m = re.fullmatch(r"\s*(-?\d{1,20})\s*:\s*(-?\d{1,20})\s*(?::\s*(\d{1,20})\s*)?", text)
     try:
         if m:
             lo, hi, step = int(m.group(1)), int(m.group(2)), int(m.group(3) or 1)
             if step < 1 or hi < lo:
                 raise ValueError
-            return tuple(range(lo, hi + 1, step))
-        return tuple(int(v) for v in text.split(","))
+            values = range(lo, hi + 1, step)  # a range: its length is known before any list
+        else:
+            items = text.split(",")
+            if len(items) > MAX_AXIS_VALUES or any(len(v.strip()) > 20 for v in items):
+                raise ValueError
+            values = [int(v) for v in items]
     except ValueError:
         raise UserError(
             f"--vary {name}={text}: expected LO:HI[:STEP] (inclusive) or a comma list of integers"
         ) from None
+    a, b = _int_range(name)
+    if len(values) > MAX_AXIS_VALUES:
+        raise UserError(f"--vary {name}={text}: {len(values)} values, at most {MAX_AXIS_VALUES}")
+    bad = [v for v in (min(values), max(values)) if not a <= v <= b]
+    if bad:
+        raise UserError(f"--vary {name}={text}: {bad[0]} is outside {a}..{b}")
+    return tuple(values)
 
 
 def parse_vary(text: str) -> Axis:
@@ -344,12 +372,24 @@ def make_config(spec: FisSpec, base: dict, assignment: dict, *, name: str | None
     return parse_fixed_config(doc, spec, label=label, default_name=doc["fixed"]["name"]), doc
 
 
+#: Most configs one sweep may hold (its list of assignments is built in memory).
+MAX_COMBINATIONS = 10_000_000
+
+
+def combination_count(axes: Iterable[Axis]) -> int:
+    """How many configs :func:`combinations` would give (without building them)."""
+    return math.prod(len(a.values) for a in axes)
+
+
 def combinations(axes: Iterable[Axis]) -> list[dict]:
     """Every combination of the axes' values (the last axis varies fastest)."""
     axes = list(axes)
     names = [a.name for a in axes]
     if len(set(names)) != len(names):
         raise UserError("--vary: a parameter is given twice")
+    n = combination_count(axes)
+    if n > MAX_COMBINATIONS:
+        raise UserError(f"--vary: {n:,} configs in the sweep, at most {MAX_COMBINATIONS:,}")
     return [
         dict(zip(names, vals, strict=True)) for vals in itertools.product(*(a.values for a in axes))
     ]
@@ -453,41 +493,66 @@ def _parse_value(name: str, text: str):
 def read_rows(csv_path, param_names, spec: FisSpec, *, setup: str | None = None) -> list[SweepRow]:
     """Rows of a sweep CSV (those of ``setup`` only, when given); [] if the file is missing."""
     path = Path(csv_path)
-    if not path.is_file():
+    if not path.exists():
         return []
     outs = list(spec.output_names)
-    spans = {v.name: v.hi - v.lo for v in spec.outputs}
     rows = []
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(fh)
-        if reader.fieldnames != _columns(param_names, outs):
-            return []
-        for d in reader:
-            if setup is not None and d["setup"] != setup:
-                continue
-            try:
-                params = {n: _parse_value(n, d[n]) for n in param_names}
-            except ValueError:
-                continue
-            row = SweepRow(
-                params=params,
-                config=d["config"],
-                architecture=d["architecture"],
-                status=d["status"],
-                budget_ok=d["budget_ok"],
-                seconds=float(d["seconds"] or 0),
-            )
-            for o in outs:
-                if d[f"{o}_max"]:
-                    row.max_abs[o] = float(d[f"{o}_max"])
-                    row.max_pct[o] = 100.0 * row.max_abs[o] / spans[o]
-            row.worst_rms_pct = float(d["worst_rms_pct"] or "nan")
-            row.worst_p999_pct = float(d["worst_p999_pct"] or "nan")
-            for k in _RESOURCE_COLUMNS:
-                if d[k]:
-                    row.resources[k] = float(d[k]) if k == "fmax_mhz_est" else int(d[k])
-            rows.append(row)
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            reader = csv.DictReader(fh)
+            if reader.fieldnames != _columns(param_names, outs):
+                return []
+            for d in reader:
+                if setup is not None and d.get("setup") != setup:
+                    continue
+                row = _parse_row(d, param_names, spec)
+                if row is not None:
+                    rows.append(row)
+    except IsADirectoryError:
+        raise UserError(f"{path}: is a folder, not a sweep CSV") from None
+    except UnicodeDecodeError as exc:
+        raise UserError(
+            f"{path}: not UTF-8 text (byte {exc.start}); remove it or run with --fresh"
+        ) from None
+    except csv.Error as exc:
+        raise UserError(f"{path}: not a sweep CSV ({exc}); remove it or run with --fresh") from None
+    except OSError as exc:
+        raise UserError(f"{path}: cannot read: {exc.strerror or exc}") from None
     return rows
+
+
+def _parse_row(d: dict, param_names, spec: FisSpec) -> SweepRow | None:
+    """One CSV row as a :class:`SweepRow`; None for a row to measure again (cut short by an
+    interrupted write, edited, or holding a non-finite error)."""
+    if None in d or any(v is None for v in d.values()):
+        return None  # too many or too few cells: a truncated or edited line
+    spans = {v.name: v.hi - v.lo for v in spec.outputs}
+    try:
+        row = SweepRow(
+            params={n: _parse_value(n, d[n]) for n in param_names},
+            config=d["config"],
+            architecture=d["architecture"],
+            status=d["status"],
+            budget_ok=d["budget_ok"],
+            seconds=float(d["seconds"] or 0),
+        )
+        for o in spec.output_names:
+            if d[f"{o}_max"]:
+                row.max_abs[o] = float(d[f"{o}_max"])
+                row.max_pct[o] = 100.0 * row.max_abs[o] / spans[o]
+        row.worst_rms_pct = float(d["worst_rms_pct"] or "nan")
+        row.worst_p999_pct = float(d["worst_p999_pct"] or "nan")
+        for k in _RESOURCE_COLUMNS:
+            if d[k]:
+                row.resources[k] = float(d[k]) if k == "fmax_mhz_est" else int(d[k])
+    except (ValueError, KeyError):
+        return None
+    measured = [*row.max_abs.values()] + (
+        [row.worst_rms_pct, row.worst_p999_pct] if row.max_abs else []
+    )
+    if not all(math.isfinite(v) for v in measured + [row.seconds, *row.resources.values()]):
+        return None  # e.g. a "nan" cell: measured again, never reported
+    return row
 
 
 def _golden_digest() -> str:
@@ -528,12 +593,26 @@ def _append(path: Path, columns: list[str], row: dict) -> None:
 
 
 def _prepare_csv(path: Path, columns: list[str]) -> None:
-    """Keep an existing CSV only if it has this sweep's columns (else start it over)."""
-    if path.exists():
-        with path.open(newline="") as fh:
-            header = next(csv.reader(fh), None)
-        if header != columns:
-            path.unlink()
+    """Keep an existing CSV only if it has this sweep's columns (else start it over); cut a
+    last line an interrupted write left without its newline (it is measured again)."""
+    if not path.exists():
+        return
+    if not path.is_file():
+        raise UserError(f"{path}: is not a regular file; remove it or give another --out")
+    data = path.read_bytes()
+    try:
+        header = next(csv.reader(io.StringIO(data.decode("utf-8"))), None)
+    except UnicodeDecodeError as exc:
+        raise UserError(
+            f"{path}: not UTF-8 text (byte {exc.start}); remove it or run with --fresh"
+        ) from None
+    except csv.Error as exc:
+        raise UserError(f"{path}: not a sweep CSV ({exc}); remove it or run with --fresh") from None
+    if header != columns:
+        path.unlink()
+    elif data and not data.endswith(b"\n"):
+        with path.open("r+b") as fh:
+            fh.truncate(data.rfind(b"\n") + 1)
 
 
 def sweep(

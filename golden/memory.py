@@ -7,7 +7,7 @@ import os
 
 from golden.errors import UserError
 
-__all__ = ["available_bytes", "format_bytes", "require_memory"]
+__all__ = ["available_bytes", "format_bytes", "require_memory", "require_grid_memory"]
 
 #: Share of the available memory one command may plan to use (the rest: Python, numpy
 #: temporaries the estimate does not count, other processes).
@@ -48,3 +48,18 @@ def require_memory(field: str, nbytes: float, what: str = "") -> None:
             f"{field}: needs about {format_bytes(nbytes)} of memory{detail}, more than the "
             f"{format_bytes(limit)} this machine can give"
         )
+
+
+#: Bytes per grid point of a quantisation-error evaluation, per output and per input
+#: (measured: `octofuzz quant --spec paper --grid 601` and `--grid 1201` peak at 154 MB and
+#: 437 MB, 262 B per extra point for 8 outputs and 2 inputs; rounded up).
+GRID_BYTES_PER_OUTPUT = 40
+GRID_BYTES_PER_INPUT = 16
+
+
+def require_grid_memory(field: str, grid: int, n_inputs: int, n_outputs: int) -> int:
+    """The point count ``grid ** n_inputs``, after :func:`require_memory` for its arrays."""
+    points = grid**n_inputs
+    per_point = GRID_BYTES_PER_OUTPUT * n_outputs + GRID_BYTES_PER_INPUT * n_inputs
+    require_memory(field, float(points) * per_point, f"{grid}^{n_inputs} = {points:,} points")
+    return points

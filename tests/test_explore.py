@@ -270,7 +270,8 @@ def fake_synth(monkeypatch):
     monkeypatch.setattr(hw.estimate, "estimator", lambda spec, **kw: fake_estimate())
 
 
-def test_cli_sweep_writes_table_csv_and_pareto(tmp_path, fake_synth, capsys):
+def test_cli_sweep_writes_table_csv_and_pareto(tmp_path, fake_synth, capsys, monkeypatch):
+    monkeypatch.setenv("OCTOFUZZ_PROGRESS", "1")  # stderr is no terminal here
     out = tmp_path / "ex"
     assert (
         main(

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from golden.errors import UserError
 from golden.hopfield import (
     MODES,
     all_ternary_vectors,
@@ -59,9 +60,9 @@ def check_hopfield(
 ) -> list[HopfieldAgreement]:
     """One :class:`HopfieldAgreement` per mode over all 3**N ternary vectors."""
     if spec.neurons > MAX_EXHAUSTIVE_NEURONS:
-        raise ValueError(
-            f"{spec.name}: {spec.neurons} neurons; exhaustive check is limited to "
-            f"{MAX_EXHAUSTIVE_NEURONS} (3**N vectors)"
+        raise UserError(
+            f"{spec.source or spec.name}: neurons: {spec.neurons}; the exhaustive integer-vs-"
+            f"float check covers at most {MAX_EXHAUSTIVE_NEURONS} (3**N vectors)"
         )
     vectors = all_ternary_vectors(spec.neurons)
     results = []

@@ -9,10 +9,19 @@ from __future__ import annotations
 
 import shlex
 import sys
-import time
 from pathlib import Path
 
+from octofuzz.options import integer, output_dir, output_file
+
 __all__ = ["register", "run", "ProgressBar", "DEFAULT_BUDGET_SPACE"]
+
+#: CPU seconds of one config's error at 601 points per input over 2 inputs, and of one new
+#: resource estimate (`time octofuzz quant --spec paper --fixed paper-q`: 2.5 s user with the
+#: interpreter's start; README: `make synth` 31 s for 3 cores), for the run-time estimate.
+SECONDS_PER_CONFIG_601x2 = 2.0
+SECONDS_PER_ESTIMATE = 30.0
+#: Most points per input range (the memory check refuses large grids on many inputs first).
+MAX_GRID = 100_000
 
 #: Searched by ``--budget`` when no ``--vary`` is given (a centroid base also gets
 #: ``samples=<the spec's resolution>``: the fixed model then samples the output exactly where
@@ -21,34 +30,23 @@ DEFAULT_BUDGET_SPACE = ("input.width=14:16", "membership.width=11:13", "output.w
 
 
 class ProgressBar:
-    """``[#####-----] k/n  elapsed  eta  last row`` on stderr (one line per row if not a tty)."""
+    """:class:`octofuzz.progress.Progress` fed with sweep rows: ``k/n``, eta and the last
+    row's config and error (drawn on a terminal only, or with ``OCTOFUZZ_PROGRESS=1``)."""
 
-    def __init__(self, label: str, stream=None, width: int = 28):
-        self.label, self.stream, self.width = label, stream or sys.stderr, width
-        self.t0 = time.monotonic()
-        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
-
-    @staticmethod
-    def _clock(seconds: float) -> str:
-        m, s = divmod(int(seconds), 60)
-        return f"{m // 60}:{m % 60:02d}:{s:02d}" if m >= 60 else f"{m}:{s:02d}"
+    def __init__(self, label: str, stream=None):
+        self.label, self.stream, self._bar = label, stream, None
 
     def __call__(self, k: int, n: int, row) -> None:
-        elapsed = time.monotonic() - self.t0
-        eta = elapsed / k * (n - k) if k else 0.0
-        fill = int(self.width * k / max(n, 1))
+        from octofuzz.progress import Progress
+
+        if self._bar is None:
+            self._bar = Progress(self.label, n, stream=self.stream)
         err = f"max |error| {row.worst_max_pct:.3g} %" if row.max_pct else row.status[:40]
         if row.budget_ok:
             err += f", budget: {row.budget_ok}"
-        text = (
-            f"{self.label} [{'#' * fill}{'-' * (self.width - fill)}] {k}/{n} "
-            f"{self._clock(elapsed)} eta {self._clock(eta)}  {row.config or '-'}: {err}"
-        )
-        if self.tty:
-            self.stream.write("\r" + text[:150].ljust(150) + ("\n" if k == n else ""))
-        else:
-            self.stream.write(text + "\n")
-        self.stream.flush()
+        self._bar(k, f"{row.config or '-'}: {err}")
+        if k >= n:
+            self._bar.close()
 
 
 def register(tree) -> None:
@@ -82,21 +80,27 @@ def register(tree) -> None:
     )
     p.add_argument(
         "--grid",
-        type=int,
+        type=integer(2, MAX_GRID, what="grid"),
         default=601,
         metavar="N",
         help="points per input range for the error (default 601, as octofuzz quant)",
     )
     p.add_argument(
         "--screen",
-        type=int,
+        type=integer(0, MAX_GRID, what="screen grid"),
         default=61,
         metavar="N",
         help="with --budget: reject on an N-point sub-grid first (default 61; 0 = off)",
     )
-    p.add_argument("--out", default="build/explore", help="output folder (default build/explore)")
+    p.add_argument(
+        "--out",
+        type=output_dir,
+        default=Path("build/explore"),
+        help="output folder (default build/explore); its sweep.csv is resumed",
+    )
     p.add_argument(
         "--write",
+        type=output_file,
         default=None,
         metavar="PATH",
         help="with --budget: where to write the config (default OUT/budget.toml)",
@@ -108,7 +112,8 @@ def register(tree) -> None:
     )
     p.add_argument(
         "--cache",
-        default="build/cache/estimates",
+        type=output_dir,
+        default=Path("build/cache/estimates"),
         help="resource-estimate cache folder (default build/cache/estimates)",
     )
     p.add_argument(
@@ -116,6 +121,7 @@ def register(tree) -> None:
         action="store_true",
         help="discard rows of an earlier run in OUT/sweep.csv instead of resuming",
     )
+    p.add_argument("--yes", action="store_true", help="start a sweep estimated over 4 hours")
     p.set_defaults(func=run)
 
 
@@ -150,8 +156,10 @@ def run(args) -> int:
         raise UserError(
             "--budget picks the cheapest config by its estimated resources; drop --no-synth"
         )
-    if args.grid < 2:
-        raise UserError(f"--grid {args.grid}: need at least 2 points per input")
+    from golden.memory import require_grid_memory
+    from octofuzz.progress import announce
+
+    points = require_grid_memory("--grid", args.grid, len(spec.inputs), len(spec.outputs))
     vary = list(args.vary)
     if not vary:
         if budget is None:
@@ -160,13 +168,20 @@ def run(args) -> int:
         if base.get("fixed", {}).get("architecture") == "centroid":
             vary.append(f"samples={spec.resolution}")
     axes = [ex.parse_vary(v) for v in vary]
+    n_configs = ex.combination_count(axes)
+    per_config = SECONDS_PER_CONFIG_601x2 * points / 601**2
+    if not args.no_synth and budget is None:
+        per_config += SECONDS_PER_ESTIMATE  # an upper bound: cached estimates are instant
+    announce(
+        f"sweep of {n_configs:,} configs", n_configs * per_config, yes=args.yes, field="--vary"
+    )
     assignments = ex.combinations(axes)
     names = [a.name for a in axes]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     csv_path = out / "sweep.csv"
-    if args.fresh:
-        csv_path.unlink(missing_ok=True)
+    if args.fresh and csv_path.is_file():
+        csv_path.unlink()
     estimate = None
     setup_extra = ""  # rows of another RTL generator (or of a --no-synth run) are not reused
     if not args.no_synth:
@@ -235,7 +250,7 @@ def _command(args) -> str:
         parts += ["--vary", v]
     if args.budget:
         parts += ["--budget", args.budget]
-    parts += ["--grid", str(args.grid), "--out", args.out]
+    parts += ["--grid", str(args.grid), "--out", str(args.out)]
     return shlex.join(parts)
 
 

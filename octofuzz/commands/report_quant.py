@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import shlex
 import sys
+from pathlib import Path
+
+from octofuzz.options import integer, output_dir
 
 __all__ = ["register", "run"]
 
@@ -25,10 +28,17 @@ def register(tree) -> None:
         help="fixed-point config file or built-in name (repeatable)",
     )
     p.add_argument(
-        "--out", default="build/reports/quant", help="output folder (default build/reports/quant)"
+        "--out",
+        type=output_dir,
+        default=Path("build/reports/quant"),
+        help="output folder, replaced whole when the report is done (default build/reports/quant)",
     )
     p.add_argument(
-        "--grid", type=int, default=601, metavar="N", help="points per input range (default 601)"
+        "--grid",
+        type=integer(2, 100_000, what="grid"),
+        default=601,
+        metavar="N",
+        help="points per input range (default 601)",
     )
     p.add_argument(
         "--each-output",
@@ -47,22 +57,25 @@ def register(tree) -> None:
     )
     p.add_argument(
         "--cache",
-        default="build/cache/estimates",
+        type=output_dir,
+        default=Path("build/cache/estimates"),
         help="resource-estimate cache folder (default build/cache/estimates)",
     )
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
+    from golden.atomic_write import atomic_folder
     from golden.errors import UserError
     from golden.fixed import load_fixed_config
     from golden.hopfield_spec import load_hopfield_spec
+    from golden.memory import require_grid_memory
     from golden.quant_report import build_quant_report, write_quant_report
+    from golden.quant_report.hopfield_check import MAX_EXHAUSTIVE_NEURONS
     from golden.spec_loader import load_spec
 
-    if args.grid < 2:
-        raise UserError(f"--grid {args.grid}: need at least 2 points per input")
     spec = load_spec(args.spec)
+    require_grid_memory("--grid", args.grid, len(spec.inputs), len(spec.outputs))
     configs = [(arg, load_fixed_config(arg, spec)) for arg in args.fixed]
     names = [c.name for _, c in configs]
     if len(set(names)) != len(names):
@@ -71,6 +84,13 @@ def run(args) -> int:
         )
     hop_args = args.hopfield if args.hopfield is not None else ["hopfield-paper"]
     hspecs = [load_hopfield_spec(h) for h in hop_args if h != "none"]
+    for h, hs in zip([a for a in hop_args if a != "none"], hspecs, strict=True):
+        if hs.neurons > MAX_EXHAUSTIVE_NEURONS:
+            raise UserError(
+                f"--hopfield {h}: {hs.neurons} neurons; the report checks every one of the "
+                f"3^N inputs, at most N = {MAX_EXHAUSTIVE_NEURONS} (check it with "
+                "octofuzz hopfield / octofuzz vectors --hopfield instead)"
+            )
     resources = None
     if not args.no_synth:
         from hw.estimate import estimate_core
@@ -87,7 +107,7 @@ def run(args) -> int:
     parts = ["octofuzz", "report", "quant", "--spec", args.spec]
     for arg in args.fixed:
         parts += ["--fixed", arg]
-    parts += ["--out", args.out, "--grid", str(args.grid)]
+    parts += ["--out", str(args.out), "--grid", str(args.grid)]
     parts += ["--each-output"] if args.each_output else []
     for h in hop_args:
         parts += ["--hopfield", h]
@@ -101,7 +121,9 @@ def run(args) -> int:
         hopfield_specs=hspecs,
         command=shlex.join(parts),
     )
-    paths = write_quant_report(data, args.out)
+    out = Path(args.out)
+    with atomic_folder(out, field="--out", owned=("report.json",)) as tmp:
+        paths = {k: out / p.relative_to(tmp) for k, p in write_quant_report(data, tmp).items()}
     for s in data.sections:
         print(
             f"{s.config.name:<20} {s.config.architecture:<9} worst max |error| "
