@@ -101,10 +101,13 @@ def test_cli_json_has_the_three_keys(capsys, tmp_path):
     assert code == 0
     obj = json.loads(capsys.readouterr().out)
     assert set(obj) == {"settling_s", "overshoot_deg", "peak_drpm"}
+    from golden.atomic_write import FOLDER_MARKER  # marks a folder a later run may replace
+
     assert {p.name for p in (tmp_path / "o").iterdir()} == {
         "timeseries.csv",
         "plot.png",
         "metrics.json",
+        FOLDER_MARKER,
     }
 
 
