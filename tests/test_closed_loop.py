@@ -226,10 +226,13 @@ def test_cli_json_keys_and_out_files(capsys, tmp_path):
         "band_2pct_phi_deg",
     }
     assert obj["diverged_s"] is None
+    from golden.atomic_write import FOLDER_MARKER  # marks a folder a later run may replace
+
     assert {p.name for p in (tmp_path / "o").iterdir()} == {
         "timeseries.csv",
         "plot.png",
         "metrics.json",
+        FOLDER_MARKER,
     }
 
 
