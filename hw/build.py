@@ -144,6 +144,7 @@ def build_rtl(
             spec_sha256=spec.source_sha256,
             config_sha256=config.source_sha256,
             latency=core.latency,
+            ii=core.ii,
         )
         maps.append(rmap)
         regs_name = f"{name}_axil_regs"

@@ -44,6 +44,7 @@ def fuzzy_core_register_map(spec, config):
         spec_sha256=spec.source_sha256,
         config_sha256=config.source_sha256,
         latency=core.latency,
+        ii=core.ii,
     )
 
 

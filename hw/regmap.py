@@ -10,15 +10,22 @@ twice by hand: offsets, masks, reset values and the ID value all come from here.
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 from dataclasses import dataclass
 
+from golden.qformat import QFormat
+
 __all__ = [
+    "ACCESS",
     "MAGIC",
     "Field",
     "Register",
     "RegisterMap",
     "config_id",
     "fuzzy_register_map",
+    "hash_word",
+    "identity_registers",
+    "version_word",
     "render_c_header",
     "render_markdown",
 ]
@@ -26,19 +33,34 @@ __all__ = [
 #: Read-only MAGIC register value: ASCII "OFZ1".
 MAGIC = 0x4F465A31
 
-_ACCESS = ("ro", "rw", "w1c", "w1s")
+#: Access types of a field (see :class:`Field`).
+ACCESS = ("ro", "rw", "w1c", "w1s")
 
 
 @dataclass(frozen=True)
 class Field:
-    """Bits ``[lsb, lsb + width)`` of a register; ``access`` in ro/rw/w1c/w1s (w1s = self-
-    clearing pulse when 1 is written)."""
+    """Bits ``[lsb, lsb + width)`` of a register; ``access`` is one of :data:`ACCESS`:
+
+    ``ro`` read-only (hardware value), ``rw`` read/write (WSTRB honoured; ``reset`` after
+    reset), ``w1s`` write 1 to pulse (reads 0), ``w1c`` event: set by hardware, write 1 to
+    clear, a hardware set wins over a simultaneous clear; ``hw_clear`` lets hardware clear it
+    too, ``irq_enable`` (``"REG.FIELD"`` of an rw bit) routes it to the interrupt. ``fmt`` is
+    the Q format of a raw data word (``..._FRAC_BITS`` / ``..._SIGNED`` in the C header).
+    """
 
     name: str
     lsb: int
     width: int
     access: str
     description: str
+    reset: int = 0
+    irq_enable: str | None = None
+    hw_clear: bool = False
+    fmt: QFormat | None = None
+
+    def __post_init__(self):
+        if self.access not in ACCESS:
+            raise ValueError(f"{self.name}: access {self.access!r} is not one of {ACCESS}")
 
     @property
     def mask(self) -> int:
@@ -85,42 +107,90 @@ def config_id(spec_sha256: str, config_sha256: str) -> int:
     return int(digest[:8], 16)
 
 
+def hash_word(sha256_hex: str) -> int:
+    """SPEC_ID / CONFIG_ID register value: the first 32 bits of a SHA-256 (hex digest)."""
+    return int(sha256_hex[:8], 16)
+
+
+def version_word(version: str | None = None) -> int:
+    """VERSION register value of an ``X.Y.Z`` version (default: the installed octofuzz):
+    ``X << 16 | Y << 8 | Z``, each part clamped to 8 bits (a missing part reads 0)."""
+    if version is None:
+        try:
+            version = importlib.metadata.version("octofuzz")
+        except importlib.metadata.PackageNotFoundError:
+            version = "0.0.0"
+    parts = []
+    for text in version.split(".")[:3]:
+        digits = "".join(ch for ch in text if ch.isdigit()) or "0"
+        parts.append(min(int(digits), 255))
+    parts += [0] * (3 - len(parts))
+    return parts[0] << 16 | parts[1] << 8 | parts[2]
+
+
 def _c_name(text: str) -> str:
     return "".join(ch if ch.isalnum() else "_" for ch in text).upper()
 
 
-def fuzzy_register_map(
-    constants, *, core: str, spec_sha256: str, config_sha256: str, latency: int
-) -> RegisterMap:
-    """Register map of the AXI4-Lite wrapper of fuzzy core ``core`` (module name)."""
-    c = constants
-    n_in, n_out = len(c.input_names), len(c.output_names)
-    arch = 1 if c.architecture == "wavg" else 0
-    info = n_in | (n_out << 8) | (arch << 16) | (min(latency, 255) << 24)
-    regs = [
+def identity_registers(
+    *, magic: int, what: str, id_value: int, id_text: str, version: int
+) -> list[Register]:
+    """MAGIC (0x00), ID (0x04) and VERSION (0x1C): the words a driver checks first."""
+    return [
         Register(
             "MAGIC",
             0x00,
-            'Constant 0x4F465A31 ("OFZ1"): an octofuzz core is there.',
-            (Field("MAGIC", 0, 32, "ro", "0x4F465A31"),),
-            value=MAGIC,
+            f"Constant 0x{magic:08X} ({what}).",
+            (Field("MAGIC", 0, 32, "ro", f"0x{magic:08X}"),),
+            value=magic,
         ),
+        Register("ID", 0x04, id_text, (Field("ID", 0, 32, "ro", "hash"),), value=id_value),
         Register(
-            "ID",
-            0x04,
-            "First 32 bits of SHA-256(spec SHA-256 + config SHA-256).",
-            (Field("ID", 0, 32, "ro", "spec + config hash"),),
-            value=config_id(spec_sha256, config_sha256),
+            "VERSION",
+            0x1C,
+            "octofuzz version that generated the RTL.",
+            (
+                Field("PATCH", 0, 8, "ro", "patch"),
+                Field("MINOR", 8, 8, "ro", "minor"),
+                Field("MAJOR", 16, 8, "ro", "major"),
+            ),
+            value=version,
         ),
+    ]
+
+
+def fuzzy_register_map(
+    constants,
+    *,
+    core: str,
+    spec_sha256: str,
+    config_sha256: str,
+    latency: int,
+    ii: int,
+    version: int | None = None,
+) -> RegisterMap:
+    """Register map of the AXI4-Lite wrapper of fuzzy core ``core`` (module name); ``latency``
+    and ``ii`` in clocks (the core's plan), ``version`` defaults to :func:`version_word`."""
+    c = constants
+    n_in, n_out = len(c.input_names), len(c.output_names)
+    arch = 1 if c.architecture == "wavg" else 0
+    info = n_in | (n_out << 8) | (arch << 16)
+    ident = identity_registers(
+        magic=MAGIC,
+        what='"OFZ1": an octofuzz fuzzy core is there',
+        id_value=config_id(spec_sha256, config_sha256),
+        id_text="First 32 bits of SHA-256(spec SHA-256 hex + config SHA-256 hex).",
+        version=version_word() if version is None else version,
+    )
+    regs = ident[:2] + [
         Register(
             "INFO",
             0x08,
-            "Core shape: inputs, outputs, architecture, latency (clocks).",
+            "Core shape: inputs, outputs, architecture.",
             (
                 Field("N_INPUTS", 0, 8, "ro", "number of inputs"),
                 Field("N_OUTPUTS", 8, 8, "ro", "number of outputs"),
                 Field("ARCH", 16, 1, "ro", "0 = centroid, 1 = wavg"),
-                Field("LATENCY", 24, 8, "ro", "core latency in clocks (255 = 255 or more)"),
             ),
             value=info,
         ),
@@ -137,11 +207,20 @@ def fuzzy_register_map(
         Register(
             "STATUS",
             0x10,
-            "BUSY while an inference runs; DONE when OUT_*/FLAGS hold its "
-            "result (write 1 to clear; START also clears it).",
+            "BUSY while an inference runs; DONE when OUT_* and FLAGS hold its "
+            "result (write 1 to clear; an accepted START clears it too; a result "
+            "arriving in the same clock as a clear wins).",
             (
                 Field("BUSY", 0, 1, "ro", "inference running"),
-                Field("DONE", 1, 1, "w1c", "result ready (interrupt source)"),
+                Field(
+                    "DONE",
+                    1,
+                    1,
+                    "w1c",
+                    "result ready (interrupt source)",
+                    irq_enable="CTRL.IRQ_EN",
+                    hw_clear=True,
+                ),
             ),
         ),
         Register(
@@ -170,15 +249,44 @@ def fuzzy_register_map(
             "Free read/write word (bus check; no effect on the core).",
             (Field("SCRATCH", 0, 32, "rw", "any value"),),
         ),
+        ident[2],
+        Register(
+            "SPEC_ID",
+            0x20,
+            "First 32 bits of the spec's SHA-256.",
+            (Field("SPEC_ID", 0, 32, "ro", "hash"),),
+            value=hash_word(spec_sha256),
+        ),
+        Register(
+            "CONFIG_ID",
+            0x24,
+            "First 32 bits of the fixed-point config's SHA-256.",
+            (Field("CONFIG_ID", 0, 32, "ro", "hash"),),
+            value=hash_word(config_sha256),
+        ),
+        Register(
+            "LATENCY",
+            0x28,
+            "Core latency: clocks from an accepted input to its result on an idle core.",
+            (Field("LATENCY", 0, 32, "ro", "clocks"),),
+            value=latency,
+        ),
+        Register(
+            "II",
+            0x2C,
+            "Core initiation interval: clocks between accepted inputs at full rate.",
+            (Field("II", 0, 32, "ro", "clocks"),),
+            value=ii,
+        ),
     ]
-    base_in = 0x20
+    base_in = 0x40
     for i, (name, fmt) in enumerate(zip(c.input_names, c.input_formats, strict=True)):
         regs.append(
             Register(
                 f"IN_{_c_name(name)}",
                 base_in + 4 * i,
                 f"Input {name}: raw {fmt} word in bits [{fmt.width - 1}:0] (upper bits ignored).",
-                (Field("RAW", 0, fmt.width, "rw", f"{fmt} raw word"),),
+                (Field("RAW", 0, fmt.width, "rw", f"{fmt} raw word", fmt=fmt),),
                 signal=f"s_{name}",
             )
         )
@@ -190,7 +298,7 @@ def fuzzy_register_map(
                 base_out + 4 * o,
                 f"Output {name}: raw {fmt} word, {'sign' if fmt.signed else 'zero'}-extended "
                 "to 32 bits.",
-                (Field("RAW", 0, 32, "ro", f"{fmt} raw word, extended"),),
+                (Field("RAW", 0, 32, "ro", f"{fmt} raw word, extended", fmt=fmt),),
                 signal=f"m_{name}",
             )
         )

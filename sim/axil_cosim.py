@@ -59,7 +59,6 @@ def write_axil_tb_config(
         )
     arch = 1 if c.architecture == "wavg" else 0
     info = len(c.input_names) | (len(c.output_names) << 8) | (arch << 16)
-    info |= min(core.latency, 255) << 24
     cfg = {
         "regs": {r.name: r.offset for r in regmap.registers},
         "magic": MAGIC,
@@ -98,6 +97,7 @@ def run_axil_cosim(
         spec_sha256=spec.source_sha256,
         config_sha256=config.source_sha256,
         latency=core.latency,
+        ii=core.ii,
     )
     cfg = write_axil_tb_config(
         spec, Path(config_path), constants, core, regmap, x_raw, work_dir / "axil.json"

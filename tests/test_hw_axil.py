@@ -20,6 +20,7 @@ def make_map(c, core):
         spec_sha256="ab" * 32,
         config_sha256="cd" * 32,
         latency=core.latency,
+        ii=core.ii,
     )
 
 
@@ -130,11 +131,11 @@ def test_header_and_markdown_agree(tmp_path):
         (name, off) for off, name in re.findall(r"\| 0x([0-9A-F]+) \| `(\w+)` \|", table)
     )
     assert offsets_h == {k: v for k, v in offsets_md.items()}
-    assert offsets_h["MAGIC"] == "000" and offsets_h["IN_A"] == "020"
-    assert offsets_h["OUT_Y"] == "040"
+    assert offsets_h["MAGIC"] == "000" and offsets_h["IN_A"] == "040"
+    assert offsets_h["OUT_Y"] == "060"
     assert "#define OFZ_TINY_CTRL_START_MASK 0x00000001u" in header
     assert "#define OFZ_TINY_FLAGS_NO_RULE_FIRED_MASK 0x00000004u" in header
-    info = len(c.input_names) | len(c.output_names) << 8 | 0 << 16 | min(core.latency, 255) << 24
+    info = 2 | 1 << 8 | 0 << 16  # two inputs, one output, centroid
     assert f"#define OFZ_TINY_INFO_VALUE 0x{info:08X}u" in header
 
 
