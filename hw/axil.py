@@ -1,228 +1,143 @@
 # SPDX-License-Identifier: MIT
-"""AXI4-Lite register block around a fuzzy core, driven by a :class:`hw.regmap.RegisterMap`.
+"""AXI4-Lite bus top of a fuzzy core: :class:`hw.axil_regfile.AxiLiteRegisterFile` + the core.
 
-:class:`AxiLiteFuzzy` is an Amaranth component (emitted as ``<core>_axil_regs.sv``) with the
-AXI4-Lite slave channels as flat ``s_axi_*`` ports (32-bit data, 12-bit byte address), ``irq``
-and Amaranth's ``clk``/``rst``. :func:`render_sv_top` writes the thin SystemVerilog top
-``<core>_axil.sv`` that Vivado sees: ``aclk``/``aresetn`` (active low, registered into the
-synchronous active-high reset), Xilinx interface attributes so that the block design infers
-the ``S_AXI`` bus, clock, reset and interrupt, and one instance of the register block.
+:class:`AxiLiteFuzzy` (emitted as ``<core>_axil_regs.v``/``.sv``) has the ports of
+:class:`hw.axil_regfile.AxiLiteSignature`: ``aclk``, ``aresetn`` (active low, synchronous),
+the flat ``s_axi_*`` slave channels (32-bit data, 12-bit byte address) and ``irq``. The bus
+protocol, the word-address decode, the reset behaviour and the access types are those of the
+register file; this module only connects the core to the register file's field ports:
 
-Protocol: a write is accepted when AWVALID and WVALID are both high (AWREADY = WREADY, one
-cycle), answered with BRESP = OKAY; a read is accepted when no read response is pending and
-answered the next cycle with RRESP = OKAY. Unmapped or unaligned addresses read 0 and ignore
-writes. WSTRB selects the bytes of rw fields.
+- ``IN_*`` (rw) drive the core's ``s_<input>`` words;
+- an accepted START (CTRL.START pulse while not BUSY) offers one input to the core and clears
+  DONE; BUSY is high from then until the result is captured;
+- the clock edge where the core's ``m_valid`` is high captures the outputs into ``OUT_*``
+  (sign- or zero-extended to 32 bits) and the flags into FLAGS, and sets the STATUS.DONE
+  event in the same edge (a software clear in that clock loses: DONE is never lost);
+- ``irq`` = DONE and CTRL.IRQ_EN (the register file's interrupt).
+
+START-to-DONE: see docs/hardware.md (measured in the cosimulation trace).
 """
 
 from __future__ import annotations
 
-from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value
+from amaranth.hdl import Cat, Module, ResetInserter, Signal
 from amaranth.lib import wiring
-from amaranth.lib.wiring import In, Out
 
+from hw.axil_regfile import (
+    AxiLiteRegisterFile,
+    AxiLiteSignature,
+    axi_sync_domain,
+    field_port,
+    forward_bus,
+)
 from hw.regmap import RegisterMap
 
-__all__ = ["ADDR_BITS", "axil_signature", "AxiLiteFuzzy", "render_sv_top"]
+__all__ = ["ADDR_BITS", "AxiLiteFuzzy", "axil_top_groups", "render_axil_top"]
 
 ADDR_BITS = 12
 
-_AXI_PORTS = (
-    # name, direction seen from the slave, width
-    ("awaddr", "in", ADDR_BITS),
-    ("awvalid", "in", 1),
-    ("awready", "out", 1),
-    ("wdata", "in", 32),
-    ("wstrb", "in", 4),
-    ("wvalid", "in", 1),
-    ("wready", "out", 1),
-    ("bresp", "out", 2),
-    ("bvalid", "out", 1),
-    ("bready", "in", 1),
-    ("araddr", "in", ADDR_BITS),
-    ("arvalid", "in", 1),
-    ("arready", "out", 1),
-    ("rdata", "out", 32),
-    ("rresp", "out", 2),
-    ("rvalid", "out", 1),
-    ("rready", "in", 1),
-)
-
-
-def axil_signature() -> wiring.Signature:
-    members = {}
-    for name, direction, width in _AXI_PORTS:
-        members[f"s_axi_{name}"] = In(width) if direction == "in" else Out(width)
-    members["irq"] = Out(1)
-    return wiring.Signature(members)
-
 
 class AxiLiteFuzzy(wiring.Component):
-    """AXI4-Lite slave exposing ``core`` (a fuzzy stream core) through ``regmap``."""
+    """AXI4-Lite slave exposing ``core`` through ``regmap`` (module docstring).
 
-    def __init__(self, *, core, regmap: RegisterMap):
+    Parameters
+    ----------
+    core : wiring.Component
+        Any core with the fuzzy stream ports ``s_valid``/``s_ready``/``s_<input>``,
+        ``m_valid``/``m_ready``/``m_<output>``/``m_<input>_saturated``/``m_no_rule_fired``
+        and ``constants`` (:class:`golden.fixed.FixedConstants`).
+    regmap : RegisterMap
+        :func:`hw.regmap.fuzzy_register_map` of the core.
+    plant : frozenset[str]
+        Test hook handed to the register file (:data:`hw.axil_regfile.PLANTS`).
+    """
+
+    def __init__(self, *, core, regmap: RegisterMap, plant: frozenset[str] = frozenset()):
         self.core = core
         self.regmap = regmap
-        super().__init__(axil_signature())
+        self.regfile = AxiLiteRegisterFile(regmap=regmap, plant=plant)
+        super().__init__(AxiLiteSignature(addr_bits=regmap.addr_bits))
+
+    def _port(self, reg_name: str, field_name: str | None = None, suffix: str = ""):
+        """The register file's port of a field (the first field when ``field_name`` is None)."""
+        reg = self.regmap.by_name(reg_name)
+        fields = [f for f in reg.fields if field_name in (None, f.name)]
+        return getattr(self.regfile, field_port(reg, fields[0]) + suffix)
 
     def elaborate(self, platform):
         m = Module()
-        core, rmap = self.core, self.regmap
-        self._scratch = Signal(32, name="scratch")
+        core, rmap, regs = self.core, self.regmap, self.regfile
         c = core.constants
-        m.submodules.core = core
+        axi_sync_domain(m, self.aclk)
+        m.submodules.regs = regs
+        forward_bus(m, self, regs)
+        m.submodules.core = ResetInserter({"sync": ~self.aresetn})(core)
 
-        # ---- storage
-        inputs = {}
-        for name, fmt in zip(c.input_names, c.input_formats, strict=True):
-            inputs[name] = Signal(fmt.width, name=f"in_{name}")
-        outputs = {}
-        for name, fmt in zip(c.output_names, c.output_formats, strict=True):
-            outputs[name] = Signal(fmt.width, name=f"out_{name}")
-        flags = Signal(len(c.input_names) + 1)
-        irq_en = Signal()
-        done = Signal()
-        busy = Signal()
-        pending = Signal()
-
-        # ---- core handshake: one inference per START
-        m.d.comb += core.s_valid.eq(pending)
+        by_signal = {r.signal: r for r in rmap.registers if r.signal}
         for name in c.input_names:
-            m.d.comb += getattr(core, f"s_{name}").eq(inputs[name])
-        m.d.comb += core.m_ready.eq(1)
-        with m.If(core.s_valid & core.s_ready):
-            m.d.sync += pending.eq(0)
-        with m.If(core.m_valid):
-            for name in c.output_names:
-                m.d.sync += outputs[name].eq(getattr(core, f"m_{name}"))
-            m.d.sync += flags.eq(
-                Cat(
-                    *[getattr(core, f"m_{n}_saturated") for n in c.input_names],
-                    core.m_no_rule_fired,
-                )
-            )
-            m.d.sync += [done.eq(1), busy.eq(0)]
-        m.d.comb += self.irq.eq(done & irq_en)
+            reg = by_signal[f"s_{name}"]
+            m.d.comb += getattr(core, f"s_{name}").eq(self._port(reg.name))
 
-        def read_value(reg):
-            if reg.value is not None:
-                return Const(reg.value, 32)
-            if reg.name == "CTRL":
-                return Cat(Const(0, 1), irq_en)
-            if reg.name == "STATUS":
-                return Cat(busy, done)
-            if reg.name == "FLAGS":
-                return flags
-            if reg.name == "SCRATCH":
-                return self._scratch
-            if reg.name.startswith("IN_"):
-                return inputs[reg.signal.removeprefix("s_")]
-            if reg.name.startswith("OUT_"):
-                name = reg.signal.removeprefix("m_")
-                idx = c.output_names.index(name)
-                sig = outputs[name]
-                return sig.as_signed() if c.output_formats[idx].signed else sig
-            raise ValueError(f"no read value for {reg.name}")
-
-        # ---- write channel
-        wr = Signal()
-        m.d.comb += wr.eq(self.s_axi_awvalid & self.s_axi_wvalid & ~self.s_axi_bvalid)
-        m.d.comb += [
-            self.s_axi_awready.eq(wr),
-            self.s_axi_wready.eq(wr),
-            self.s_axi_bresp.eq(0),
-            self.s_axi_rresp.eq(0),
-        ]
-        with m.If(self.s_axi_bvalid & self.s_axi_bready):
-            m.d.sync += self.s_axi_bvalid.eq(0)
-        data, strb = self.s_axi_wdata, self.s_axi_wstrb
-
-        def byte_merge(old, width):
-            bits = []
-            for b in range((width + 7) // 8):
-                hi = min(8 * b + 8, width)
-                bits.append(Mux(strb[b], data[8 * b : hi], old[8 * b : hi]))
-            return Cat(*bits)
-
+        glue = Module()  # reset by aresetn like the core
+        pending = Signal()
+        busy = Signal()
         start = Signal()
-        scratch = self._scratch
-        with m.If(wr):
-            m.d.sync += self.s_axi_bvalid.eq(1)
-            for reg in rmap.registers:
-                with m.If(self.s_axi_awaddr == reg.offset):
-                    if reg.name == "CTRL":
-                        m.d.comb += start.eq(strb[0] & data[0])
-                        with m.If(strb[0]):
-                            m.d.sync += irq_en.eq(data[1])
-                    elif reg.name == "STATUS":
-                        with m.If(strb[0] & data[1]):
-                            m.d.sync += done.eq(0)
-                    elif reg.name == "SCRATCH":
-                        m.d.sync += scratch.eq(byte_merge(scratch, 32))
-                    elif reg.name.startswith("IN_"):
-                        sig = inputs[reg.signal.removeprefix("s_")]
-                        m.d.sync += sig.eq(byte_merge(sig, len(sig)))
-        with m.If(start & ~busy):
-            m.d.sync += [pending.eq(1), busy.eq(1), done.eq(0)]
+        glue.d.comb += [
+            start.eq(self._port("CTRL", "START") & ~busy),
+            core.s_valid.eq(pending),
+            core.m_ready.eq(1),
+            self._port("STATUS", "BUSY").eq(busy),
+            self._port("STATUS", "DONE", "_set").eq(core.m_valid),
+            self._port("STATUS", "DONE", "_clr").eq(start),
+        ]
+        with glue.If(start):
+            glue.d.sync += [pending.eq(1), busy.eq(1)]
+        with glue.If(core.s_valid & core.s_ready):
+            glue.d.sync += pending.eq(0)
 
-        # ---- read channel: the read data is an OR of address-selected words (no priority
-        # case statement, which Verilator -Wall reports as overlapping)
-        m.d.comb += self.s_axi_arready.eq(~self.s_axi_rvalid)
-        with m.If(self.s_axi_rvalid & self.s_axi_rready):
-            m.d.sync += self.s_axi_rvalid.eq(0)
-        words = []
-        for reg in rmap.registers:
-            value = Value.cast(read_value(reg))
-            if value.shape().signed:
-                value = value.as_signed()
-            word = Signal(32, name=f"rd_{reg.name.lower()}")
-            m.d.comb += word.eq(value)
-            hit = self.s_axi_araddr == reg.offset
-            words.append(Mux(hit, word, 0))
-        rdata = words[0]
-        for wv in words[1:]:
-            rdata = rdata | wv
-        with m.If(self.s_axi_arvalid & ~self.s_axi_rvalid):
-            m.d.sync += [self.s_axi_rvalid.eq(1), self.s_axi_rdata.eq(rdata)]
+        flags = self.regmap.by_name("FLAGS")
+        flag_values = [getattr(core, f"m_{n}_saturated") for n in c.input_names]
+        flag_values.append(core.m_no_rule_fired)
+        for name, fmt in zip(c.output_names, c.output_formats, strict=True):
+            reg = by_signal[f"m_{name}"]
+            held = Signal(fmt.width, name=f"out_{name}")
+            with glue.If(core.m_valid):
+                glue.d.sync += held.eq(getattr(core, f"m_{name}"))
+            glue.d.comb += self._port(reg.name).eq(held.as_signed() if fmt.signed else held)
+        held_flags = Signal(len(flag_values))
+        with glue.If(core.m_valid):
+            glue.d.sync += [held_flags.eq(Cat(*flag_values)), busy.eq(0)]
+        for i, f in enumerate(flags.fields):
+            glue.d.comb += getattr(regs, field_port(flags, f)).eq(held_flags[i])
+        m.submodules.glue = ResetInserter({"sync": ~self.aresetn})(glue)
         return m
 
 
-def render_sv_top(*, top: str, inner: str) -> str:
-    """The thin SystemVerilog top ``top`` around the emitted register block ``inner``."""
-    lines = [
-        "// SPDX-License-Identifier: MIT",
-        f"// {top}: AXI4-Lite top for Vivado (module reference / block design with the PS7 GP",
-        f"// port). Generated by octofuzz hw.axil; do not edit. Instantiates {inner} (emitted",
-        "// from Amaranth). aresetn is active low and synchronous to aclk (proc_sys_reset).",
-        "`default_nettype none",
-        f"module {top} (",
-        '  (* X_INTERFACE_INFO = "xilinx.com:signal:clock:1.0 aclk CLK" *)',
-        '  (* X_INTERFACE_PARAMETER = "ASSOCIATED_BUSIF S_AXI, ASSOCIATED_RESET aresetn" *)',
-        "  input  wire        aclk,",
-        '  (* X_INTERFACE_INFO = "xilinx.com:signal:reset:1.0 aresetn RST" *)',
-        '  (* X_INTERFACE_PARAMETER = "POLARITY ACTIVE_LOW" *)',
-        "  input  wire        aresetn,",
+def axil_top_groups(*, addr_bits: int = ADDR_BITS, extra=()) -> list:
+    """Interface groups of an AXI4-Lite bus top (:func:`hw.verilog_top.render_verilog_top`):
+    ``aclk`` (ASSOCIATED_BUSIF S_AXI, ASSOCIATED_RESET aresetn), ``aresetn`` (active low),
+    ``S_AXI``, ``irq`` (level high), then ``extra`` groups."""
+    from hw.verilog_top import Clock, Interrupt, Pin, Reset, axil_slave
+
+    return [
+        Clock(Pin("aclk", "input"), busifs=("S_AXI",), reset="aresetn"),
+        Reset(Pin("aresetn", "input"), active_low=True),
+        axil_slave(addr_width=addr_bits),
+        Interrupt(Pin("irq", "output"), sensitivity="LEVEL_HIGH"),
+        *extra,
     ]
-    for name, direction, width in _AXI_PORTS:
-        kind = "input " if direction == "in" else "output"
-        rng = f"[{width - 1}:0]" if width > 1 else "     "
-        lines.append(
-            f'  (* X_INTERFACE_INFO = "xilinx.com:interface:aximm:1.0 S_AXI {name.upper()}" *)'
-        )
-        lines.append(f"  {kind} wire {rng:7s} s_axi_{name},")
-    lines += [
-        '  (* X_INTERFACE_INFO = "xilinx.com:signal:interrupt:1.0 irq INTERRUPT" *)',
-        '  (* X_INTERFACE_PARAMETER = "SENSITIVITY LEVEL_HIGH" *)',
-        "  output wire        irq",
-        ");",
-        "  // active-high synchronous reset for the Amaranth netlist, registered once",
-        "  logic rst_q;",
-        "  always_ff @(posedge aclk) rst_q <= ~aresetn;",
-        "",
-        f"  {inner} u_regs (",
-        "    .clk(aclk),",
-        "    .rst(rst_q),",
-    ]
-    for name, _direction, _width in _AXI_PORTS:
-        lines.append(f"    .s_axi_{name}(s_axi_{name}),")
-    lines += ["    .irq(irq)", "  );", "endmodule", "`default_nettype wire", ""]
-    return "\n".join(lines)
+
+
+def render_axil_top(*, top: str, inner: str, addr_bits: int = ADDR_BITS, extra=()) -> str:
+    """The Verilog-2001 Vivado top ``top`` around the emitted bus module ``inner``."""
+    from hw.verilog_top import render_verilog_top
+
+    return render_verilog_top(
+        top=top,
+        inner=inner,
+        groups=axil_top_groups(addr_bits=addr_bits, extra=extra),
+        description=(
+            "AXI4-Lite slave for the PS7 GP port (block design / module reference); aresetn is\n"
+            "active low and synchronous to aclk (proc_sys_reset), taken by the inner module."
+        ),
+    )

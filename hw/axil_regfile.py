@@ -61,6 +61,7 @@ from hw.regmap import Field, Register, RegisterMap
 
 __all__ = [
     "AXI_CHANNELS",
+    "BUS_WAIVERS",
     "PLANTS",
     "AxiLiteSignature",
     "AxiLiteRegisterFile",
@@ -90,6 +91,17 @@ AXI_CHANNELS = (
     ("rresp", "out", 2),
     ("rvalid", "out", 1),
     ("rready", "in", 1),
+)
+
+#: Verilator waivers of a module holding the register file (:func:`hw.checks.write_waivers`).
+BUS_WAIVERS = tuple(
+    (
+        "UNUSEDSIGNAL",
+        f"*s_axi_{ch}addr*",
+        "registers are decoded on the word address addr[11:2]; the byte lanes of a write are "
+        "given by WSTRB, so addr[1:0] is deliberately not read",
+    )
+    for ch in ("aw", "ar")
 )
 
 #: Names accepted by ``plant`` (see the module docstring).

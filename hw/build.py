@@ -3,7 +3,8 @@
 
 Used by ``octofuzz rtl`` and ``octofuzz synth``. Per fixed config: the stream core
 ``octofuzz_<config>.sv``, its AXI4-Lite register block ``octofuzz_<config>_axil_regs.sv`` and
-the thin SystemVerilog top ``octofuzz_<config>_axil.sv``; per Hopfield spec its core; then
+the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`hw.verilog_top`);
+per Hopfield spec its core; then
 ``octofuzz_regs.h``, ``regmap.md``, a Verilator waiver file ``<module>.vlt`` beside each
 Amaranth-emitted ``.sv`` and ``manifest.json``. Every input is loaded and validated before
 the first file is written; each file is written atomically.
@@ -106,7 +107,8 @@ def build_rtl(
     from golden.fixed import build_constants, load_fixed_config
     from golden.spec_loader import load_spec
     from hw import checks
-    from hw.axil import AxiLiteFuzzy, render_sv_top
+    from hw.axil import AxiLiteFuzzy, render_axil_top
+    from hw.axil_regfile import BUS_WAIVERS
     from hw.emit import emit_sv, write_manifest, write_text_atomic
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
 
@@ -153,9 +155,9 @@ def build_rtl(
             name=regs_name,
             out_dir=out_dir,
         )
-        files += [regs, checks.write_waivers(regs)]
+        files += [regs, checks.write_waivers(regs, extra=BUS_WAIVERS)]
         top = write_text_atomic(
-            out_dir / f"{name}_axil.sv", render_sv_top(top=f"{name}_axil", inner=regs_name)
+            out_dir / f"{name}_axil.v", render_axil_top(top=f"{name}_axil", inner=regs_name)
         )
         files.append(top)
         cores.append(
@@ -195,7 +197,9 @@ def build_rtl(
             if core.axil_top is not None:
                 checks.pyslang_compile([core.axil_top, core.axil_regs])
                 checks.verilator_lint(
-                    core.axil_top, extra_files=[core.axil_regs.with_suffix(".vlt"), core.axil_regs]
+                    core.axil_top,
+                    extra_files=[core.axil_regs.with_suffix(".vlt"), core.axil_regs],
+                    language="1364-2005",
                 )
 
     # sources as the user named them (a built-in name, or a path, made relative): the same

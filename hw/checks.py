@@ -109,8 +109,9 @@ VLT_WAIVERS: tuple[tuple[str, str | None, str], ...] = (
 )
 
 
-def write_waivers(sv_path) -> Path:
-    """Write the Verilator configuration ``NAME.vlt`` beside ``NAME.sv`` (each waiver's reason)."""
+def write_waivers(sv_path, *, extra=()) -> Path:
+    """Write the Verilator configuration ``NAME.vlt`` beside ``NAME.sv``: :data:`VLT_WAIVERS`
+    plus ``extra`` (same ``(rule, match, reason)`` triples), each with its reason."""
     from hw.emit import write_text_atomic
 
     sv_path = Path(sv_path)
@@ -118,7 +119,7 @@ def write_waivers(sv_path) -> Path:
         "`verilator_config",
         f"// Lint waivers for {sv_path.name}, written by octofuzz hw.checks; one reason each.",
     ]
-    for rule, match, reason in VLT_WAIVERS:
+    for rule, match, reason in (*VLT_WAIVERS, *extra):
         lines.append(f"// {rule}: {reason}")
         cmd = f'lint_off -rule {rule} -file "*{sv_path.name}"'
         if match:
@@ -146,8 +147,11 @@ def verilator_env() -> dict[str, str]:
     return env
 
 
-def verilator_lint(sv_path, *, top: str | None = None, extra_files=()) -> str:
-    """``verilator --lint-only -Wall`` on ``sv_path`` (+ its ``.vlt`` if present).
+def verilator_lint(
+    sv_path, *, top: str | None = None, extra_files=(), language: str | None = None
+) -> str:
+    """``verilator --lint-only -Wall`` on ``sv_path`` (+ its ``.vlt`` if present);
+    ``language`` (e.g. ``"1364-2005"``) is passed as ``--language`` (all files read as it).
 
     Raises :class:`CheckError` with Verilator's output on any warning or error.
     """
@@ -155,6 +159,8 @@ def verilator_lint(sv_path, *, top: str | None = None, extra_files=()) -> str:
     env = verilator_env()
     exe = Path(env["VERILATOR_ROOT"]) / "bin" / "verilator"
     cmd = [str(exe), "--lint-only", "-Wall", "--top-module", top or sv_path.stem]
+    if language:
+        cmd += ["--language", language]
     vlt = sv_path.with_suffix(".vlt")
     if vlt.exists():
         cmd.append(str(vlt))

@@ -2,7 +2,7 @@
 """Cosimulation of the AXI4-Lite top of a fuzzy core (what the Zynq PS sees).
 
 :func:`run_axil_cosim` emits the RTL exactly as ``octofuzz rtl`` does (:func:`hw.build.build_rtl`:
-the SystemVerilog top ``<core>_axil.sv`` and the Amaranth register block it instantiates),
+the Verilog-2001 top ``<core>_axil.v`` and the Amaranth bus module it instantiates),
 writes the bench configuration (register offsets from the generated register map, expected
 outputs and flags from golden/, the expected MAGIC/ID/INFO words) and runs
 :mod:`sim.tb_axil_fuzzy` with cocotbext-axi's ``AxiLiteMaster``.

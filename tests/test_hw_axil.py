@@ -4,7 +4,7 @@
 import re
 
 import numpy as np
-from amaranth.sim import Simulator
+from axil_sim import edge, read, reset, simulate, write
 from hw_fixtures import constants_for, write_tiny
 
 from golden.fixed import FixedModel
@@ -24,40 +24,6 @@ def make_map(c, core):
     )
 
 
-async def axi_write(ctx, dut, addr, data, strb=0xF):
-    ctx.set(dut.s_axi_awaddr, addr)
-    ctx.set(dut.s_axi_awvalid, 1)
-    ctx.set(dut.s_axi_wdata, data & 0xFFFFFFFF)
-    ctx.set(dut.s_axi_wstrb, strb)
-    ctx.set(dut.s_axi_wvalid, 1)
-    ctx.set(dut.s_axi_bready, 1)
-    while not ctx.get(dut.s_axi_awready):
-        await ctx.tick()
-    await ctx.tick()
-    ctx.set(dut.s_axi_awvalid, 0)
-    ctx.set(dut.s_axi_wvalid, 0)
-    while not ctx.get(dut.s_axi_bvalid):
-        await ctx.tick()
-    assert ctx.get(dut.s_axi_bresp) == 0
-    await ctx.tick()
-
-
-async def axi_read(ctx, dut, addr):
-    ctx.set(dut.s_axi_araddr, addr)
-    ctx.set(dut.s_axi_arvalid, 1)
-    ctx.set(dut.s_axi_rready, 1)
-    while not ctx.get(dut.s_axi_arready):
-        await ctx.tick()
-    await ctx.tick()
-    ctx.set(dut.s_axi_arvalid, 0)
-    while not ctx.get(dut.s_axi_rvalid):
-        await ctx.tick()
-    value = ctx.get(dut.s_axi_rdata)
-    assert ctx.get(dut.s_axi_rresp) == 0
-    await ctx.tick()
-    return value
-
-
 def test_axil_inference_matches_golden(tmp_path):
     c = constants_for(*write_tiny(tmp_path, arch="wavg"))
     core = make_fuzzy_core(c)
@@ -68,7 +34,16 @@ def test_axil_inference_matches_golden(tmp_path):
     want = FixedModel(c).infer_raw(np.array(xs))
     seen = {}
 
+    async def axi_read(ctx, dut, addr):
+        value, resp = await read(ctx, dut, addr)
+        assert resp == 0
+        return value
+
+    async def axi_write(ctx, dut, addr, data, strb=0xF):
+        assert await write(ctx, dut, addr, data, strb) == 0
+
     async def bench(ctx):
+        await reset(ctx, dut)
         seen["magic"] = await axi_read(ctx, dut, off["MAGIC"])
         seen["id"] = await axi_read(ctx, dut, off["ID"])
         await axi_write(ctx, dut, off["SCRATCH"], 0x12345678)
@@ -84,7 +59,7 @@ def test_axil_inference_matches_golden(tmp_path):
             for _ in range(200):
                 if ctx.get(dut.irq):
                     break
-                await ctx.tick()
+                await edge(ctx, dut)
             status = await axi_read(ctx, dut, off["STATUS"])
             out = await axi_read(ctx, dut, off["OUT_Y"])
             flags = await axi_read(ctx, dut, off["FLAGS"])
@@ -93,10 +68,7 @@ def test_axil_inference_matches_golden(tmp_path):
             results.append((status, out, flags, cleared, ctx.get(dut.irq)))
         seen["results"] = results
 
-    sim = Simulator(dut)
-    sim.add_clock(1e-8)
-    sim.add_testbench(bench)
-    sim.run()
+    simulate(dut, bench)
     assert seen["magic"] == MAGIC == 0x4F465A31
     assert seen["id"] == config_id("ab" * 32, "cd" * 32)
     assert seen["scratch"] == 0xAB345678

@@ -113,7 +113,7 @@ def test_manifest_has_hashes_and_no_absolute_paths(tmp_path, monkeypatch):
     assert {
         "octofuzz_tiny_wavg.sv",
         "octofuzz_tiny_wavg.vlt",
-        "octofuzz_tiny_wavg_axil.sv",
+        "octofuzz_tiny_wavg_axil.v",
         "octofuzz_tiny_wavg_axil_regs.sv",
         "octofuzz_regs.h",
         "regmap.md",
