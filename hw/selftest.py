@@ -19,20 +19,26 @@ pass/fail LED works without the PS. ROMs use non-transparent synchronous read po
 from __future__ import annotations
 
 import hashlib
-import operator
 from dataclasses import dataclass
-from functools import reduce
 from pathlib import Path
 
-from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, unsigned
+from amaranth.hdl import Cat, Module, Mux, ResetInserter, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
 from amaranth.lib.wiring import In, Out
 
 from golden.errors import InputDataError
 from golden.vectors import MANIFEST, WordLayout, load_manifest, read_mem
-from hw.axil import axil_signature, render_sv_top
+from hw.axil import render_axil_top
+from hw.axil_regfile import (
+    BUS_WAIVERS,
+    AxiLiteRegisterFile,
+    AxiLiteSignature,
+    axi_sync_domain,
+    forward_bus,
+)
+from hw.checks import write_waivers
 from hw.emit import emit_sv, write_text_atomic
-from hw.regmap import Field, Register, RegisterMap, render_c_header, render_markdown
+from hw.regmap import Field, Register, RegisterMap, render_c_header, render_markdown, version_word
 
 __all__ = [
     "NO_FAIL",
@@ -266,10 +272,8 @@ SELFTEST_MAGIC = 0x4F465354
 def selftest_register_map(vectors: LoadedVectors, *, core: str) -> RegisterMap:
     """Registers of :class:`SelfTestAxiLite` (rendered by :mod:`hw.regmap` into C / Markdown)."""
 
-    def ro(name, offset, description, field_desc, value=None, fields=None):
-        return Register(
-            name, offset, description, fields or (Field(name, 0, 32, "ro", field_desc),), value
-        )
+    def ro(name, offset, description, field_desc, value=None):
+        return Register(name, offset, description, (Field(name, 0, 32, "ro", field_desc),), value)
 
     regs = (
         ro(
@@ -291,17 +295,30 @@ def selftest_register_map(vectors: LoadedVectors, *, core: str) -> RegisterMap:
         Register(
             "CTRL",
             0x0C,
-            "Write START=1 to replay every vector (ignored while BUSY).",
-            (Field("START", 0, 1, "w1s", "write 1: start (reads 0)"),),
+            "Write START=1 to replay every vector (ignored while BUSY); IRQ_EN enables the "
+            "interrupt on DONE.",
+            (
+                Field("START", 0, 1, "w1s", "write 1: start (reads 0)"),
+                Field("IRQ_EN", 1, 1, "rw", "1: irq = DONE"),
+            ),
         ),
         Register(
             "STATUS",
             0x10,
-            "BUSY while replaying; DONE when the last output was compared; "
-            "PASS = DONE and no mismatch (the LED pin).",
+            "BUSY while replaying; DONE (event) when the last output was compared, write 1 "
+            "to clear (an accepted START clears it too); PASS = finished with no mismatch "
+            "(the LED pin).",
             (
                 Field("BUSY", 0, 1, "ro", "replay running"),
-                Field("DONE", 1, 1, "ro", "replay finished"),
+                Field(
+                    "DONE",
+                    1,
+                    1,
+                    "w1c",
+                    "replay finished (interrupt source)",
+                    irq_enable="CTRL.IRQ_EN",
+                    hw_clear=True,
+                ),
                 Field("PASS", 2, 1, "ro", "finished with 0 mismatches"),
             ),
         ),
@@ -320,125 +337,94 @@ def selftest_register_map(vectors: LoadedVectors, *, core: str) -> RegisterMap:
             "Read/write scratch word (byte strobes honoured): checks the AXI path.",
             (Field("SCRATCH", 0, 32, "rw", "any value"),),
         ),
+        Register(
+            "VERSION",
+            0x24,
+            "octofuzz version that generated the RTL.",
+            (
+                Field("PATCH", 0, 8, "ro", "patch"),
+                Field("MINOR", 8, 8, "ro", "minor"),
+                Field("MAJOR", 16, 8, "ro", "major"),
+            ),
+            value=version_word(),
+        ),
     )
     base = "".join(ch if ch.isalnum() else "_" for ch in core).upper()
     return RegisterMap(core=core, prefix=f"OFZ_ST_{base}", registers=regs)
 
 
 class SelfTestAxiLite(wiring.Component):
-    """:class:`SelfTest` behind an AXI4-Lite slave (``s_axi_*`` as :func:`hw.axil.axil_signature`),
-    ``irq`` = DONE, and LED pins ``led_pass`` (done, 0 mismatches) and ``led_done``.
+    """:class:`SelfTest` behind :class:`hw.axil_regfile.AxiLiteRegisterFile` (ports of
+    :class:`hw.axil_regfile.AxiLiteSignature`: ``aclk``, ``aresetn``, ``s_axi_*``, ``irq``)
+    plus LED pins ``led_pass`` (done, 0 mismatches) and ``led_done``.
 
-    Protocol as :mod:`hw.axil`: a write is taken when AWVALID and WVALID are both high and
-    answered OKAY; a read is answered the cycle after it is taken. Registers are decoded on
-    the word address (``addr[11:2]``, so a byte access reaches its word, with ``WSTRB``);
-    unmapped words read 0 and ignore writes.
+    Bus protocol, decode, reset and access types are those of the register file. ``irq`` is
+    STATUS.DONE and CTRL.IRQ_EN: masked by IRQ_EN, cleared by writing 1 to STATUS.DONE (or
+    by the next START). The self-test and its core are reset by ``aresetn``.
     """
 
-    def __init__(self, *, core, vectors: LoadedVectors, core_name: str, autostart: bool = True):
+    def __init__(
+        self,
+        *,
+        core,
+        vectors: LoadedVectors,
+        core_name: str,
+        autostart: bool = True,
+        plant: frozenset[str] = frozenset(),
+    ):
         self.selftest = SelfTest(core=core, vectors=vectors, autostart=autostart)
         self.regmap = selftest_register_map(vectors, core=core_name)
-        members = dict(axil_signature().members)
-        members["led_pass"] = Out(1)
-        members["led_done"] = Out(1)
-        super().__init__(wiring.Signature(members))
+        self.regfile = AxiLiteRegisterFile(regmap=self.regmap, plant=plant)
+        super().__init__(
+            AxiLiteSignature(
+                addr_bits=self.regmap.addr_bits,
+                extra={"led_pass": Out(1), "led_done": Out(1)},
+            )
+        )
 
     def elaborate(self, platform):
         m = Module()
-        st = self.selftest
-        m.submodules.selftest = st
+        st, regs = self.selftest, self.regfile
+        axi_sync_domain(m, self.aclk)
+        m.submodules.regs = regs
+        forward_bus(m, self, regs)
+        m.submodules.selftest = ResetInserter({"sync": ~self.aresetn})(st)
+        glue = Module()
+        done_q = Signal()  # st.done one clock ago: DONE is set on its rising edge
+        glue.d.sync += done_q.eq(st.done)
+        m.submodules.glue = ResetInserter({"sync": ~self.aresetn})(glue)
         m.d.comb += [
-            self.irq.eq(st.done),
+            st.start.eq(regs.ctrl_start),
+            regs.status_busy.eq(st.busy),
+            regs.status_pass.eq(st.passed),
+            regs.status_done_set.eq(st.done & ~done_q),
+            regs.status_done_clr.eq(regs.ctrl_start & ~st.busy),
+            regs.mismatches.eq(st.mismatches),
+            regs.first_fail.eq(st.first_fail),
+            regs.cycles.eq(st.cycles),
             self.led_pass.eq(st.passed),
             self.led_done.eq(st.done),
         ]
-        scratch = Signal(32)
-        values = {
-            "CTRL": 0,
-            "SCRATCH": scratch,
-            "STATUS": Cat(st.busy, st.done, st.passed),
-            "MISMATCHES": st.mismatches,
-            "FIRST_FAIL": st.first_fail,
-            "CYCLES": st.cycles,
-        }
-        # write channel: CTRL.START and SCRATCH
-        take_write = Signal()
-        m.d.comb += [
-            take_write.eq(self.s_axi_awvalid & self.s_axi_wvalid & ~self.s_axi_bvalid),
-            self.s_axi_awready.eq(take_write),
-            self.s_axi_wready.eq(take_write),
-            self.s_axi_bresp.eq(0),
-            self.s_axi_rresp.eq(0),
-        ]
-        ctrl = self.regmap.by_name("CTRL").offset
-        m.d.comb += st.start.eq(
-            take_write
-            & (self.s_axi_awaddr[2:] == ctrl >> 2)
-            & self.s_axi_wstrb[0]
-            & self.s_axi_wdata[0]
-        )
-        with m.If(
-            take_write & (self.s_axi_awaddr[2:] == self.regmap.by_name("SCRATCH").offset >> 2)
-        ):
-            for b in range(4):
-                with m.If(self.s_axi_wstrb[b]):
-                    m.d.sync += scratch[8 * b : 8 * b + 8].eq(self.s_axi_wdata[8 * b : 8 * b + 8])
-        with m.If(take_write):
-            m.d.sync += self.s_axi_bvalid.eq(1)
-        with m.Elif(self.s_axi_bready):
-            m.d.sync += self.s_axi_bvalid.eq(0)
-        # read channel
-        m.d.comb += self.s_axi_arready.eq(~self.s_axi_rvalid)
-        with m.If(self.s_axi_arvalid & ~self.s_axi_rvalid):
-            m.d.sync += self.s_axi_rvalid.eq(1)
-            # AND-OR read mux (one term per register; unmapped words read 0)
-            word = self.s_axi_araddr[2:]
-            terms = []
-            for reg in self.regmap.registers:
-                value = reg.value if reg.value is not None else values[reg.name]
-                hit = word == reg.offset >> 2
-                terms.append(Mux(hit, Const(value, 32) if isinstance(value, int) else value, 0))
-            m.d.sync += self.s_axi_rdata.eq(reduce(operator.or_, terms))
-        with m.Elif(self.s_axi_rready):
-            m.d.sync += self.s_axi_rvalid.eq(0)
         return m
 
 
-_TOP_IRQ = "  output wire        irq\n);"
-_TOP_IRQ_CONN = "    .irq(irq)\n  );"
-
-
 def render_selftest_top(*, top: str, inner: str) -> str:
-    """The Vivado top (:func:`hw.axil.render_sv_top`) plus the two LED pins."""
-    text = render_sv_top(top=top, inner=inner)
-    if _TOP_IRQ not in text or _TOP_IRQ_CONN not in text:
-        raise RuntimeError("hw.axil.render_sv_top changed: cannot add the LED pins")
-    text = text.replace(
-        _TOP_IRQ,
-        "  output wire        irq,\n"
-        "  // LED pins: PASS = all vectors matched, DONE = replay finished\n"
-        "  output wire        led_pass,\n"
-        "  output wire        led_done\n);",
-    )
-    return text.replace(
-        _TOP_IRQ_CONN, "    .irq(irq),\n    .led_pass(led_pass),\n    .led_done(led_done)\n  );"
+    """The Verilog-2001 Vivado top (:func:`hw.axil.render_axil_top`) plus the two LED pins."""
+    from hw.verilog_top import Pin, Wire
+
+    return render_axil_top(
+        top=top,
+        inner=inner,
+        extra=[
+            Wire(Pin("led_pass", "output"), "LED pins: PASS = all vectors matched"),
+            Wire(Pin("led_done", "output"), "DONE = replay finished"),
+        ],
     )
 
 
 #: Waivers of the self-test block on top of :data:`hw.checks.VLT_WAIVERS` (reason each).
 SELFTEST_WAIVERS = (
-    (
-        "UNUSEDSIGNAL",
-        "*s_axi_?raddr*",
-        "the registers are decoded on the word address addr[11:2]; the byte lanes of a write "
-        "are given by WSTRB, so addr[1:0] is deliberately not read",
-    ),
-    (
-        "UNUSEDSIGNAL",
-        "*s_axi_awaddr*",
-        "the registers are decoded on the word address addr[11:2]; the byte lanes of a write "
-        "are given by WSTRB, so addr[1:0] is deliberately not read",
-    ),
+    *BUS_WAIVERS,
     (
         "UNUSEDSIGNAL",
         "*selftest.core.o__payload*",
@@ -449,21 +435,9 @@ SELFTEST_WAIVERS = (
 )
 
 
-def _write_waivers(sv_path: Path) -> Path:
-    """``NAME.vlt`` beside ``NAME.sv``: :func:`hw.checks.write_waivers` + the self-test's."""
-    from hw.checks import write_waivers
-
-    vlt = write_waivers(sv_path)
-    lines = [vlt.read_text().rstrip("\n")]
-    for rule, match, reason in SELFTEST_WAIVERS:
-        lines.append(f"// {rule}: {reason}")
-        lines.append(f'lint_off -rule {rule} -file "*{sv_path.name}" -match "{match}"')
-    return write_text_atomic(vlt, "\n".join(lines) + "\n")
-
-
 def write_selftest_rtl(core, vectors: LoadedVectors, out_dir, *, name: str) -> dict[str, Path]:
     """Write ``name_regs.sv`` (the Amaranth netlist: core, ROMs, checker, AXI4-Lite slave)
-    with its Verilator waivers ``name_regs.vlt``, ``name.sv`` (the Vivado top) and
+    with its Verilator waivers ``name_regs.vlt``, ``name.v`` (the Verilog-2001 Vivado top) and
     ``name_regs.h`` / ``.md`` (register map); returns their paths."""
     inner = f"{name}_regs"
     block = SelfTestAxiLite(core=core, vectors=vectors, core_name=name)
@@ -471,8 +445,8 @@ def write_selftest_rtl(core, vectors: LoadedVectors, out_dir, *, name: str) -> d
     inner_sv = emit_sv(block, name=inner, out_dir=out)
     paths = {
         "inner": inner_sv,
-        "waivers": _write_waivers(inner_sv),
-        "top": write_text_atomic(out / f"{name}.sv", render_selftest_top(top=name, inner=inner)),
+        "waivers": write_waivers(inner_sv, extra=SELFTEST_WAIVERS),
+        "top": write_text_atomic(out / f"{name}.v", render_selftest_top(top=name, inner=inner)),
         "header": write_text_atomic(out / f"{name}_regs.h", render_c_header([block.regmap])),
         "markdown": write_text_atomic(out / f"{name}_regs.md", render_markdown([block.regmap])),
     }

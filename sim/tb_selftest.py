@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """cocotb bench of the self-test wrapper's Vivado top (:mod:`hw.selftest`) over AXI4-Lite.
 
-The DUT is the SystemVerilog top (``aclk``/``aresetn``, ``s_axi_*``, ``irq``, ``led_pass``,
+The DUT is the Verilog-2001 top (``aclk``/``aresetn``, ``s_axi_*``, ``irq``, ``led_pass``,
 ``led_done``) around a core and the ROMs initialised from a vector set. The bench drives it
 as the Zynq PS would, with cocotbext-axi's ``AxiLiteMaster``.
 
@@ -11,6 +11,7 @@ Environment (set by ``tests/test_selftest_cosim.py``), what the registers must s
 - ``OCTOFUZZ_ST_VECTORS_ID``: first 32 bits of SHA-256(expected.mem), hex;
 - ``OCTOFUZZ_ST_MISMATCHES``: wrong words (0 for a good set);
 - ``OCTOFUZZ_ST_FIRST_FAIL``: index of the first wrong word, or ``none``;
+- ``OCTOFUZZ_ST_VERSION``: the VERSION word (hex) of the installed octofuzz;
 - ``OCTOFUZZ_ST_CORRUPT``: ``INDEX:BIT`` for :func:`corrupted_rom_word_reports_its_index`,
   which flips that bit of that word of the expected-output block RAM (through VPI, in the
   running simulation) and expects the self-test to name exactly that index.
@@ -35,9 +36,11 @@ REG = {
     "FIRST_FAIL": 0x18,
     "CYCLES": 0x1C,
     "SCRATCH": 0x20,
+    "VERSION": 0x24,
 }
 MAGIC = 0x4F465354  # "OFST"
 BUSY, DONE, PASS = 1, 2, 4
+START, IRQ_EN = 1, 2
 NO_FAIL = 0xFFFFFFFF
 
 
@@ -86,7 +89,6 @@ async def _check_result(dut, master, want: dict) -> None:
     assert cycles >= want["count"], f"CYCLES {cycles} < {want['count']} vectors"
     assert int(dut.led_pass.value) == int(passed)
     assert int(dut.led_done.value) == 1
-    assert int(dut.irq.value) == 1
     dut._log.info(
         "self-test: %d vectors, %d mismatches, first fail %#x, %d cycles",
         want["count"],
@@ -110,6 +112,18 @@ async def autostart_after_reset_reports_result(dut):
     assert await _read(master, "SCRATCH") == 0x0123_EE67
     await _wait_done(dut, master, budget=want["count"] * 64 + 100)
     await _check_result(dut, master, want)
+    # the interrupt: masked after reset, raised by IRQ_EN, cleared by writing 1 to DONE
+    assert int(dut.irq.value) == 0, "irq high with IRQ_EN = 0"
+    await master.write_dword(REG["CTRL"], IRQ_EN)
+    await RisingEdge(dut.aclk)
+    assert int(dut.irq.value) == 1, "irq low with DONE and IRQ_EN"
+    await master.write_dword(REG["STATUS"], DONE)
+    await RisingEdge(dut.aclk)
+    assert int(dut.irq.value) == 0, "irq still high after clearing DONE"
+    status = await _read(master, "STATUS")
+    assert status == PASS, f"STATUS {status:#x} after clearing DONE"
+    version = await _read(master, "VERSION")
+    assert version == int(os.environ["OCTOFUZZ_ST_VERSION"], 16), f"VERSION {version:#x}"
 
 
 @cocotb.test()
@@ -117,14 +131,20 @@ async def start_register_reruns_the_replay(dut):
     want = _expect()
     master = await _start(dut)
     await _wait_done(dut, master, budget=want["count"] * 64 + 100)
-    await master.write_dword(REG["CTRL"], 1)
+    await master.write_dword(REG["CTRL"], START | IRQ_EN)
     status = await _read(master, "STATUS")
     assert status & BUSY and not status & DONE, f"STATUS {status:#x} right after START"
     assert int(dut.led_done.value) == 0 and int(dut.led_pass.value) == 0
+    assert int(dut.irq.value) == 0, "irq high while the replay runs"
     # a second START while busy must not disturb the result (tests/test_selftest.py checks
     # cycle by cycle that it is ignored)
-    await master.write_dword(REG["CTRL"], 1)
-    await _wait_done(dut, master, budget=want["count"] * 64 + 100)
+    await master.write_dword(REG["CTRL"], START | IRQ_EN)
+    for _ in range(want["count"] * 64 + 100):
+        await RisingEdge(dut.aclk)
+        if int(dut.irq.value):
+            break
+    else:
+        raise AssertionError("no interrupt at the end of the replay")
     await _check_result(dut, master, want)
     await RisingEdge(dut.aclk)
 
@@ -134,10 +154,10 @@ def _expected_rom(dut):
     identifier ``\\selftest.expected_rom`` with its trailing space)."""
     for key in ("\\selftest.expected_rom ", "\\selftest.expected_rom\\", "selftest.expected_rom"):
         try:
-            return dut.u_regs[key]
+            return dut.u_inner[key]
         except KeyError:
             continue
-    raise AssertionError("expected-output ROM not found in u_regs")
+    raise AssertionError("expected-output ROM not found in u_inner")
 
 
 @cocotb.test()

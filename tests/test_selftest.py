@@ -180,7 +180,11 @@ def test_register_map_offsets_and_constants(hopfield_set):
         "FIRST_FAIL": 0x18,
         "CYCLES": 0x1C,
         "SCRATCH": 0x20,
+        "VERSION": 0x24,
     }
+    access = {r.name: r.access for r in rmap.registers}
+    assert access["CTRL"] == "rw/w1s" and access["STATUS"] == "ro/w1c"
+    assert access["SCRATCH"] == "rw" and access["CYCLES"] == "ro"
     assert rmap.by_name("COUNT").value == 54
     assert rmap.by_name("MAGIC").value == int.from_bytes(b"OFST", "big")
 
@@ -193,7 +197,10 @@ def test_emitted_selftest_rtl_is_lint_clean(hopfield_set, tmp_path):
     assert paths["waivers"].name == "octofuzz_selftest_hopfield_paper_regs.vlt"
     problems = pyslang_compile([paths["inner"], paths["top"]])
     assert not [p for p in problems if "error" in p]
-    verilator_lint(paths["top"], extra_files=[paths["waivers"], paths["inner"]])  # raises
+    verilator_lint(
+        paths["top"], extra_files=[paths["waivers"], paths["inner"]], language="1364-2005"
+    )  # raises
+    assert paths["top"].suffix == ".v"
     header = paths["header"].read_text()
     assert "#define OFZ_ST_OCTOFUZZ_SELFTEST_HOPFIELD_PAPER_FIRST_FAIL_OFFSET 0x018u" in header
     assert "led_pass" in paths["top"].read_text()

@@ -12,6 +12,7 @@ covered in the Amaranth simulator (tests/test_selftest.py).
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 
 import pytest
 
@@ -21,7 +22,13 @@ from hw.hopfield import build_hopfield_core
 from hw.selftest import load_vectors, write_selftest_rtl
 from sim import runner
 
-CORRUPT_INDEX, CORRUPT_BIT = 37, 7  # bit 7 = iterations bit 1 (after the 6 state bits)
+CORRUPT_INDEX, CORRUPT_BIT = 37, 7
+
+
+def _version_word() -> int:
+    """X.Y.Z of the installed octofuzz as X << 16 | Y << 8 | Z (docs/hardware.md)."""
+    major, minor, patch = (int(p) for p in importlib.metadata.version("octofuzz").split(".")[:3])
+    return major << 16 | minor << 8 | patch  # bit 7 = iterations bit 1 (after the 6 state bits)
 
 
 @pytest.mark.xdist_group("cosim-selftest")
@@ -47,6 +54,7 @@ def test_selftest_passes_and_reports_the_corrupted_index(tmp_path):
             "OCTOFUZZ_ST_MISMATCHES": "0",
             "OCTOFUZZ_ST_FIRST_FAIL": "none",
             "OCTOFUZZ_ST_CORRUPT": f"{CORRUPT_INDEX}:{CORRUPT_BIT}",
+            "OCTOFUZZ_ST_VERSION": f"{_version_word():06x}",
         },
     )
     assert {c.name for c in results.cases} == {
