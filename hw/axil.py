@@ -1,17 +1,19 @@
 # SPDX-License-Identifier: MIT
-"""AXI4-Lite bus top of a fuzzy core: :class:`hw.axil_regfile.AxiLiteRegisterFile` + the core.
+"""AXI4-Lite bus tops of stream cores: :class:`hw.axil_regfile.AxiLiteRegisterFile` + a core.
 
-:class:`AxiLiteFuzzy` (emitted as ``<core>_axil_regs.v``/``.sv``) has the ports of
+:class:`AxiLiteStreamTop` runs one input at a time through any valid/ready core;
+:class:`AxiLiteFuzzy` binds it to a fuzzy core (emitted as ``<core>_axil_regs.sv``),
+:class:`hw.hopfield_axil.AxiLiteHopfield` to the Hopfield core. A bus top has the ports of
 :class:`hw.axil_regfile.AxiLiteSignature`: ``aclk``, ``aresetn`` (active low, synchronous),
 the flat ``s_axi_*`` slave channels (32-bit data, 12-bit byte address) and ``irq``. The bus
 protocol, the word-address decode, the reset behaviour and the access types are those of the
 register file; this module only connects the core to the register file's field ports:
 
-- ``IN_*`` (rw) drive the core's ``s_<input>`` words;
+- ``IN_*`` (rw) drive the core's input words;
 - an accepted START (CTRL.START pulse while not BUSY) offers one input to the core and clears
   DONE; BUSY is high from then until the result is captured;
-- the clock edge where the core's ``m_valid`` is high captures the outputs into ``OUT_*``
-  (sign- or zero-extended to 32 bits) and the flags into FLAGS, and sets the STATUS.DONE
+- the clock edge of the core's output handshake (its ready is held high) captures the
+  outputs into ``OUT_*`` (sign- or zero-extended) and the flags, and sets the STATUS.DONE
   event in the same edge (a software clear in that clock loses: DONE is never lost);
 - ``irq`` = DONE and CTRL.IRQ_EN (the register file's interrupt).
 
@@ -20,10 +22,11 @@ START-to-DONE: see docs/hardware.md (measured in the cosimulation trace).
 
 from __future__ import annotations
 
-from amaranth.hdl import Cat, Module, ResetInserter, Signal
+from amaranth.hdl import Module, ResetInserter, Signal, Value
 from amaranth.lib import wiring
 
 from hw.axil_regfile import (
+    BUS_WAIVERS,
     AxiLiteRegisterFile,
     AxiLiteSignature,
     axi_sync_domain,
@@ -32,30 +35,57 @@ from hw.axil_regfile import (
 )
 from hw.regmap import RegisterMap
 
-__all__ = ["ADDR_BITS", "AxiLiteFuzzy", "axil_top_groups", "render_axil_top"]
+__all__ = [
+    "ADDR_BITS",
+    "AxiLiteFuzzy",
+    "AxiLiteStreamTop",
+    "STREAM_TOP_WAIVERS",
+    "axil_top_groups",
+    "render_axil_top",
+]
 
 ADDR_BITS = 12
 
+#: Verilator waivers of a bus module around a core with :mod:`amaranth.lib.stream` ports.
+STREAM_TOP_WAIVERS = (
+    *BUS_WAIVERS,
+    (
+        "UNUSEDSIGNAL",
+        "*core.o__payload*",
+        "the flattened core's output port wire: Yosys keeps it under the port's name while "
+        "the capture registers read the same bits through other aliases (flatten artifact; "
+        "every payload field is read)",
+    ),
+)
 
-class AxiLiteFuzzy(wiring.Component):
-    """AXI4-Lite slave exposing ``core`` through ``regmap`` (module docstring).
+
+class AxiLiteStreamTop(wiring.Component):
+    """AXI4-Lite bus top of a one-at-a-time stream core (module docstring).
 
     Parameters
     ----------
     core : wiring.Component
-        Any core with the fuzzy stream ports ``s_valid``/``s_ready``/``s_<input>``,
-        ``m_valid``/``m_ready``/``m_<output>``/``m_<input>_saturated``/``m_no_rule_fired``
-        and ``constants`` (:class:`golden.fixed.FixedConstants`).
+        The core, elaborated as submodule ``core`` and reset by ``aresetn``.
     regmap : RegisterMap
-        :func:`hw.regmap.fuzzy_register_map` of the core.
+        Must hold CTRL.START (w1s), STATUS.BUSY (ro) and STATUS.DONE (w1c with hw_clear).
+    handshake : tuple
+        ``(in_valid, in_ready, out_valid, out_ready)`` signals of ``core``.
+    inputs : list of (register name, core signal)
+        rw registers whose (first) field drives a core input word.
+    results : list of (register name, field name, core signal)
+        ro fields that capture a core output at the output handshake (a signed core signal
+        is sign-extended to the field width).
     plant : frozenset[str]
         Test hook handed to the register file (:data:`hw.axil_regfile.PLANTS`).
     """
 
-    def __init__(self, *, core, regmap: RegisterMap, plant: frozenset[str] = frozenset()):
+    def __init__(self, *, core, regmap: RegisterMap, handshake, inputs, results, plant=frozenset()):
         self.core = core
         self.regmap = regmap
         self.regfile = AxiLiteRegisterFile(regmap=regmap, plant=plant)
+        self._handshake = handshake
+        self._inputs = list(inputs)
+        self._results = list(results)
         super().__init__(AxiLiteSignature(addr_bits=regmap.addr_bits))
 
     def _port(self, reg_name: str, field_name: str | None = None, suffix: str = ""):
@@ -66,51 +96,75 @@ class AxiLiteFuzzy(wiring.Component):
 
     def elaborate(self, platform):
         m = Module()
-        core, rmap, regs = self.core, self.regmap, self.regfile
-        c = core.constants
+        core, regs = self.core, self.regfile
+        in_valid, in_ready, out_valid, out_ready = self._handshake
         axi_sync_domain(m, self.aclk)
         m.submodules.regs = regs
         forward_bus(m, self, regs)
         m.submodules.core = ResetInserter({"sync": ~self.aresetn})(core)
-
-        by_signal = {r.signal: r for r in rmap.registers if r.signal}
-        for name in c.input_names:
-            reg = by_signal[f"s_{name}"]
-            m.d.comb += getattr(core, f"s_{name}").eq(self._port(reg.name))
+        for reg_name, signal in self._inputs:
+            m.d.comb += signal.eq(self._port(reg_name))
 
         glue = Module()  # reset by aresetn like the core
         pending = Signal()
         busy = Signal()
         start = Signal()
+        result = Signal()
         glue.d.comb += [
             start.eq(self._port("CTRL", "START") & ~busy),
-            core.s_valid.eq(pending),
-            core.m_ready.eq(1),
+            in_valid.eq(pending),
+            out_ready.eq(1),
+            result.eq(out_valid),
             self._port("STATUS", "BUSY").eq(busy),
-            self._port("STATUS", "DONE", "_set").eq(core.m_valid),
+            self._port("STATUS", "DONE", "_set").eq(result),
             self._port("STATUS", "DONE", "_clr").eq(start),
         ]
         with glue.If(start):
             glue.d.sync += [pending.eq(1), busy.eq(1)]
-        with glue.If(core.s_valid & core.s_ready):
+        with glue.If(in_valid & in_ready):
             glue.d.sync += pending.eq(0)
-
-        flags = self.regmap.by_name("FLAGS")
-        flag_values = [getattr(core, f"m_{n}_saturated") for n in c.input_names]
-        flag_values.append(core.m_no_rule_fired)
-        for name, fmt in zip(c.output_names, c.output_formats, strict=True):
-            reg = by_signal[f"m_{name}"]
-            held = Signal(fmt.width, name=f"out_{name}")
-            with glue.If(core.m_valid):
-                glue.d.sync += held.eq(getattr(core, f"m_{name}"))
-            glue.d.comb += self._port(reg.name).eq(held.as_signed() if fmt.signed else held)
-        held_flags = Signal(len(flag_values))
-        with glue.If(core.m_valid):
-            glue.d.sync += [held_flags.eq(Cat(*flag_values)), busy.eq(0)]
-        for i, f in enumerate(flags.fields):
-            glue.d.comb += getattr(regs, field_port(flags, f)).eq(held_flags[i])
+        with glue.If(result):
+            glue.d.sync += busy.eq(0)
+        for k, (reg_name, field_name, signal) in enumerate(self._results):
+            value = Value.cast(signal)
+            held = Signal(value.shape(), name=f"held_{k}_{reg_name.lower()}")
+            with glue.If(result):
+                glue.d.sync += held.eq(value)
+            glue.d.comb += self._port(reg_name, field_name).eq(held)
         m.submodules.glue = ResetInserter({"sync": ~self.aresetn})(glue)
         return m
+
+
+class AxiLiteFuzzy(AxiLiteStreamTop):
+    """Fuzzy core behind the register file of :func:`hw.regmap.fuzzy_register_map`.
+
+    ``core``: any component with the fuzzy stream ports ``s_valid``/``s_ready``/``s_<input>``,
+    ``m_valid``/``m_ready``/``m_<output>``/``m_<input>_saturated``/``m_no_rule_fired`` and
+    ``constants`` (:class:`golden.fixed.FixedConstants`); ``plant`` as the register file's.
+    """
+
+    def __init__(self, *, core, regmap: RegisterMap, plant: frozenset[str] = frozenset()):
+        c = core.constants
+        by_signal = {r.signal: r for r in regmap.registers if r.signal}
+        inputs = [(by_signal[f"s_{n}"].name, getattr(core, f"s_{n}")) for n in c.input_names]
+        results = []
+        for name, fmt in zip(c.output_names, c.output_formats, strict=True):
+            port = getattr(core, f"m_{name}")
+            results.append(
+                (by_signal[f"m_{name}"].name, None, port.as_signed() if fmt.signed else port)
+            )
+        flags = regmap.by_name("FLAGS").fields
+        sources = [getattr(core, f"m_{n}_saturated") for n in c.input_names]
+        sources.append(core.m_no_rule_fired)
+        results += [("FLAGS", f.name, v) for f, v in zip(flags, sources, strict=True)]
+        super().__init__(
+            core=core,
+            regmap=regmap,
+            handshake=(core.s_valid, core.s_ready, core.m_valid, core.m_ready),
+            inputs=inputs,
+            results=results,
+            plant=plant,
+        )
 
 
 def axil_top_groups(*, addr_bits: int = ADDR_BITS, extra=()) -> list:

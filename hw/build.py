@@ -4,7 +4,7 @@
 Used by ``octofuzz rtl`` and ``octofuzz synth``. Per fixed config: the stream core
 ``octofuzz_<config>.sv``, its AXI4-Lite register block ``octofuzz_<config>_axil_regs.sv`` and
 the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`hw.verilog_top`);
-per Hopfield spec its core; then
+per Hopfield spec its core, its bus module and top (same names); then
 ``octofuzz_regs.h``, ``regmap.md``, a Verilator waiver file ``<module>.vlt`` beside each
 Amaranth-emitted ``.sv`` and ``manifest.json``. Every input is loaded and validated before
 the first file is written; each file is written atomically.
@@ -107,7 +107,7 @@ def build_rtl(
     from golden.fixed import build_constants, load_fixed_config
     from golden.spec_loader import load_spec
     from hw import checks
-    from hw.axil import AxiLiteFuzzy, render_axil_top
+    from hw.axil import STREAM_TOP_WAIVERS, AxiLiteFuzzy, render_axil_top
     from hw.axil_regfile import BUS_WAIVERS
     from hw.emit import emit_sv, write_manifest, write_text_atomic
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
@@ -173,9 +173,27 @@ def build_rtl(
                 axil_regs=regs,
             )
         )
-    for _arg, _hspec, core, name in hopfield:
+    for _arg, hspec, core, name in hopfield:
+        from hw.hopfield import build_hopfield_core
+        from hw.hopfield_axil import AxiLiteHopfield, hopfield_register_map
+
         sv = emit_sv(core, name=name, out_dir=out_dir)
         files += [sv, checks.write_waivers(sv)]
+        bus_core = build_hopfield_core(hspec)
+        rmap = hopfield_register_map(
+            hspec,
+            core=name,
+            input_layout=bus_core.input_layout,
+            output_layout=bus_core.output_layout,
+        )
+        maps.append(rmap)
+        regs_name = f"{name}_axil_regs"
+        regs = emit_sv(AxiLiteHopfield(core=bus_core, regmap=rmap), name=regs_name, out_dir=out_dir)
+        files += [regs, checks.write_waivers(regs, extra=STREAM_TOP_WAIVERS)]
+        top = write_text_atomic(
+            out_dir / f"{name}_axil.v", render_axil_top(top=f"{name}_axil", inner=regs_name)
+        )
+        files.append(top)
         cores.append(
             CoreBuild(
                 name=name,
@@ -184,6 +202,8 @@ def build_rtl(
                 ports=core_ports(core),
                 latency=getattr(core, "latency", None),
                 ii=getattr(core, "ii", None),
+                axil_top=top,
+                axil_regs=regs,
             )
         )
     if maps:
@@ -245,7 +265,14 @@ def build_rtl(
                 }
             )
         else:
-            item.update({"latency": cb.latency, "ii": cb.ii})
+            item.update(
+                {
+                    "latency": cb.latency,
+                    "ii": cb.ii,
+                    "axil_top": cb.axil_top.name,
+                    "axil_regs": cb.axil_regs.name,
+                }
+            )
         core_info.append(item)
     manifest = write_manifest(
         out_dir,

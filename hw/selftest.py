@@ -28,9 +28,8 @@ from amaranth.lib.wiring import In, Out
 
 from golden.errors import InputDataError
 from golden.vectors import MANIFEST, WordLayout, load_manifest, read_mem
-from hw.axil import render_axil_top
+from hw.axil import STREAM_TOP_WAIVERS, render_axil_top
 from hw.axil_regfile import (
-    BUS_WAIVERS,
     AxiLiteRegisterFile,
     AxiLiteSignature,
     axi_sync_domain,
@@ -423,16 +422,7 @@ def render_selftest_top(*, top: str, inner: str) -> str:
 
 
 #: Waivers of the self-test block on top of :data:`hw.checks.VLT_WAIVERS` (reason each).
-SELFTEST_WAIVERS = (
-    *BUS_WAIVERS,
-    (
-        "UNUSEDSIGNAL",
-        "*selftest.core.o__payload*",
-        "the flattened core's output port wire: Yosys keeps it under the port's name while "
-        "the comparator reads the same bits through other aliases (flatten artifact; the "
-        "comparator uses every payload field, see hw.selftest.stream_ports)",
-    ),
-)
+SELFTEST_WAIVERS = STREAM_TOP_WAIVERS
 
 
 def write_selftest_rtl(core, vectors: LoadedVectors, out_dir, *, name: str) -> dict[str, Path]:
