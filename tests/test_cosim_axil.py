@@ -13,7 +13,7 @@ import pytest
 
 from golden.fixed import build_constants, load_fixed_config
 from golden.spec_loader import load_spec
-from sim.axil_cosim import run_axil_cosim
+from sim.axil_cosim import read_trace, run_axil_cosim, run_hopfield_axil_cosim
 from sim.fuzzy_verify import directed_raw
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -26,9 +26,27 @@ def test_builtin_spec_hash_is_the_file_hash():
     assert spec.source_sha256 == hashlib.sha256(data).hexdigest()
 
 
-@pytest.mark.xdist_group("cosim-axil")
-def test_axil_top_centroid(tmp_path):
-    cfg = ROOT / "golden" / "configs" / "paper-q8.toml"
+BUS_CASES = {
+    "narrow_and_unaligned_reads",
+    "byte_and_halfword_writes",
+    "back_to_back_transactions",
+    "reset_in_the_middle_of_transactions",
+    "every_run_by_polling",
+    "interrupt_masked_raised_and_cleared",
+}
+
+
+@pytest.mark.parametrize(
+    "config",
+    [
+        pytest.param("paper-q8.toml", marks=pytest.mark.xdist_group("cosim-axil-centroid")),
+        pytest.param("paper-q8-wavg.toml", marks=pytest.mark.xdist_group("cosim-axil-wavg")),
+    ],
+)
+def test_axil_top_fuzzy(tmp_path, config):
+    from hw.build import make_fuzzy_core
+
+    cfg = ROOT / "golden" / "configs" / config
     spec = load_spec("paper")
     c = build_constants(spec, load_fixed_config(cfg, spec))
     d = directed_raw(spec, c)
@@ -36,8 +54,30 @@ def test_axil_top_centroid(tmp_path):
     # Table 4's point, both saturating corners, zero, then a spread of directed words
     x = np.concatenate([d[:1], [[127, -128], [-128, 127], [0, 0]], d[rng.choice(len(d), 12)]])
     results = run_axil_cosim("paper", cfg, x, work_dir=tmp_path)
-    assert sorted(case.name for case in results.cases) == [
+    assert {case.name for case in results.cases} == BUS_CASES | {
         "identification_registers",
         "inference_by_interrupt",
         "inference_by_polling",
-    ]
+    }
+    # the edge accepting the START write is edge 0: the START pulse register (edge 0) and
+    # the pending register (edge 1) offer the input in cycle 2, the core's m_valid comes
+    # `latency` cycles after its input cycle (hw/fuzzy_wavg.py), and the edge ending that
+    # cycle sets DONE: edge latency + 2
+    latency = make_fuzzy_core(c).latency
+    assert read_trace(tmp_path)["start_to_done_clocks"] == latency + 2
+
+
+@pytest.mark.xdist_group("cosim-axil-hopfield")
+def test_axil_top_hopfield(tmp_path):
+    from golden.hopfield import all_ternary_vectors, recall_batch_raw
+    from golden.hopfield_spec import load_hopfield_spec
+
+    vectors = all_ternary_vectors(3)
+    results = run_hopfield_axil_cosim("hopfield-paper", vectors, work_dir=tmp_path)
+    assert {case.name for case in results.cases} == BUS_CASES
+    # sync mode: the core takes the input at edge 2 and raises o.valid after edge 2 + I
+    # (hw/hopfield.py, I = iterations), so DONE is set by edge I + 3
+    iterations = int(
+        recall_batch_raw(load_hopfield_spec("hopfield-paper"), vectors[:1]).iterations[0]
+    )
+    assert read_trace(tmp_path)["start_to_done_clocks"] == iterations + 3

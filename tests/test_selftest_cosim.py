@@ -19,8 +19,9 @@ import pytest
 from golden.hopfield_spec import load_hopfield_spec
 from golden.vectors import VectorParams, generate, write_vector_set
 from hw.hopfield import build_hopfield_core
-from hw.selftest import load_vectors, write_selftest_rtl
+from hw.selftest import load_vectors, selftest_register_map, write_selftest_rtl
 from sim import runner
+from sim.axil_cosim import SELFTEST_MAGIC, bus_config, read_trace
 
 CORRUPT_INDEX, CORRUPT_BIT = 37, 7
 
@@ -43,11 +44,25 @@ def test_selftest_passes_and_reports_the_corrupted_index(tmp_path):
         build_hopfield_core(spec), load_vectors(vector_dir), tmp_path / "rtl", name=name
     )
     expected_id = hashlib.sha256((vector_dir / "expected.mem").read_bytes()).hexdigest()[:8]
+    regmap = selftest_register_map(load_vectors(vector_dir), core=name)
+    offsets = {r.name: r.offset for r in regmap.registers}
+    # the bus checks of every AXI4-Lite top; a "run" is one replay of the good set
+    bus = bus_config(
+        regmap,
+        magic=SELFTEST_MAGIC,
+        runs=[
+            {
+                "writes": [],
+                "expect": [[offsets["MISMATCHES"], 0], [offsets["FIRST_FAIL"], 0xFFFF_FFFF]],
+            }
+        ],
+        work_dir=tmp_path,
+    )
     results = runner.run_cocotb(
         name=name,
         sources=[paths["inner"], paths["top"]],
         toplevel=name,
-        test_module="sim.tb_selftest",
+        test_module=["sim.tb_selftest", "sim.tb_axil_bus"],
         extra_env={
             "OCTOFUZZ_ST_COUNT": "54",
             "OCTOFUZZ_ST_VECTORS_ID": expected_id,
@@ -55,10 +70,19 @@ def test_selftest_passes_and_reports_the_corrupted_index(tmp_path):
             "OCTOFUZZ_ST_FIRST_FAIL": "none",
             "OCTOFUZZ_ST_CORRUPT": f"{CORRUPT_INDEX}:{CORRUPT_BIT}",
             "OCTOFUZZ_ST_VERSION": f"{_version_word():06x}",
+            "OCTOFUZZ_BUS_CONFIG": str(bus),
         },
     )
     assert {c.name for c in results.cases} == {
         "autostart_after_reset_reports_result",
         "start_register_reruns_the_replay",
         "corrupted_rom_word_reports_its_index",
+        "narrow_and_unaligned_reads",
+        "byte_and_halfword_writes",
+        "back_to_back_transactions",
+        "reset_in_the_middle_of_transactions",
+        "every_run_by_polling",
+        "interrupt_masked_raised_and_cleared",
     }
+    dut_cycles = read_trace(tmp_path)["start_to_done_clocks"]
+    assert 54 <= dut_cycles <= 54 * 16, f"replay of 54 vectors took {dut_cycles} clocks"
