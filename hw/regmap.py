@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib.metadata
+import re
 from dataclasses import dataclass
 
 from golden.qformat import QFormat
@@ -122,8 +123,8 @@ def version_word(version: str | None = None) -> int:
             version = "0.0.0"
     parts = []
     for text in version.split(".")[:3]:
-        digits = "".join(ch for ch in text if ch.isdigit()) or "0"
-        parts.append(min(int(digits), 255))
+        digits = re.match(r"\d*", text).group()  # leading digits: "3rc1" -> 3
+        parts.append(min(int(digits or 0), 255))
     parts += [0] * (3 - len(parts))
     return parts[0] << 16 | parts[1] << 8 | parts[2]
 
@@ -315,6 +316,72 @@ def _c_comment(text: str) -> str:
     return text.replace("*/", "* /").replace("/*", "/ *")
 
 
+#: Conversion helpers of ``octofuzz_regs.h`` (C99, no libm): raw words <-> real values.
+_C_HELPERS = (
+    "#include <stdint.h>",
+    "",
+    "/* Raw word of a `width`-bit field (bits [width-1:0] of a register) as an integer,",
+    " * sign-extended when `is_signed`. */",
+    "static inline int64_t ofz_word_to_raw(uint32_t word, unsigned width, int is_signed)",
+    "{",
+    "    uint64_t mask = width >= 32u ? 0xFFFFFFFFu : ((1u << width) - 1u);",
+    "    uint64_t raw = (uint64_t)word & mask;",
+    "    if (is_signed && width > 0u && (raw >> (width - 1u)) != 0u) {",
+    "        return (int64_t)raw - (int64_t)(mask + 1u);",
+    "    }",
+    "    return (int64_t)raw;",
+    "}",
+    "",
+    "/* Real value of a raw integer with `frac_bits` fractional bits (exact in double for",
+    " * raw words up to 53 bits). */",
+    "static inline double ofz_raw_to_real(int64_t raw, unsigned frac_bits)",
+    "{",
+    "    return (double)raw / (double)((uint64_t)1u << frac_bits);",
+    "}",
+    "",
+    "/* Register word for the real value `x`: x * 2^frac_bits rounded to nearest on the",
+    " * magnitude, ties away from zero (golden QFormat 'half-up'), saturated to the format. */",
+    "static inline uint32_t ofz_real_to_word(double x, unsigned width, unsigned frac_bits,",
+    "                                        int is_signed)",
+    "{",
+    "    double scaled = x * (double)((uint64_t)1u << frac_bits);",
+    "    double mag = scaled < 0.0 ? -scaled : scaled;",
+    "    double lo = is_signed ? -(double)((uint64_t)1u << (width - 1u)) : 0.0;",
+    "    double hi = (is_signed ? (double)((uint64_t)1u << (width - 1u))",
+    "                           : (double)((uint64_t)1u << width)) - 1.0;",
+    "    uint32_t mask = width >= 32u ? 0xFFFFFFFFu : ((1u << width) - 1u);",
+    "    int64_t raw;",
+    "    if (mag > 9007199254740992.0) { mag = 9007199254740992.0; } /* 2^53: saturates */",
+    "    raw = (int64_t)(mag + 0.5); /* truncation of mag + 1/2 = half-up */",
+    "    double r = scaled < 0.0 ? -(double)raw : (double)raw;",
+    "    if (r < lo) { r = lo; }",
+    "    if (r > hi) { r = hi; }",
+    "    return (uint32_t)((uint64_t)(int64_t)r & mask);",
+    "}",
+    "",
+)
+
+
+def _q_macros(name: str, reg: Register) -> list[str]:
+    """Q-format macros of a data register (its field with ``fmt``): width, fractional bits,
+    signedness and the two conversions."""
+    fields = [f for f in reg.fields if f.fmt is not None]
+    if not fields:
+        return []
+    fmt = fields[0].fmt
+    return [
+        f'#define {name}_FORMAT "{fmt}"',
+        f"#define {name}_WIDTH {fmt.width}u",
+        f"#define {name}_FRAC_BITS {fmt.frac_bits}u",
+        f"#define {name}_SIGNED {int(fmt.signed)}",
+        f"#define {name}_TO_REAL(word) \\",
+        f"    ofz_raw_to_real(ofz_word_to_raw((word), {name}_WIDTH, {name}_SIGNED), "
+        f"{name}_FRAC_BITS)",
+        f"#define {name}_FROM_REAL(x) \\",
+        f"    ofz_real_to_word((x), {name}_WIDTH, {name}_FRAC_BITS, {name}_SIGNED)",
+    ]
+
+
 def render_c_header(maps: list[RegisterMap]) -> str:
     """``octofuzz_regs.h``: offsets, masks/shifts and constant values, one block per core."""
     lines = [
@@ -326,6 +393,7 @@ def render_c_header(maps: list[RegisterMap]) -> str:
         "#ifndef OCTOFUZZ_REGS_H",
         "#define OCTOFUZZ_REGS_H",
         "",
+        *_C_HELPERS,
     ]
     for rmap in maps:
         p = rmap.prefix
@@ -340,6 +408,7 @@ def render_c_header(maps: list[RegisterMap]) -> str:
                     continue
                 lines.append(f"#define {p}_{reg.name}_{f.name}_SHIFT {f.lsb}u")
                 lines.append(f"#define {p}_{reg.name}_{f.name}_MASK 0x{f.mask:08X}u")
+            lines += _q_macros(f"{p}_{reg.name}", reg)
         lines.append("")
     lines.append("#endif /* OCTOFUZZ_REGS_H */")
     return "\n".join(lines) + "\n"

@@ -10,7 +10,15 @@ from hw_fixtures import constants_for, write_tiny
 from golden.fixed import FixedModel
 from hw.axil import AxiLiteFuzzy
 from hw.build import make_fuzzy_core
-from hw.regmap import MAGIC, config_id, fuzzy_register_map, render_c_header, render_markdown
+from hw.regmap import (
+    MAGIC,
+    config_id,
+    fuzzy_register_map,
+    hash_word,
+    render_c_header,
+    render_markdown,
+    version_word,
+)
 
 
 def make_map(c, core):
@@ -84,11 +92,21 @@ def test_axil_inference_matches_golden(tmp_path):
 
 
 def test_config_id_is_sha256_of_both_hashes():
-    import hashlib
-
+    # known answers from coreutils: printf '%s%s' 000...0 fff...f | sha256sum (64 each)
     spec, cfg = "0" * 64, "f" * 64
-    assert config_id(spec, cfg) == int(hashlib.sha256((spec + cfg).encode()).hexdigest()[:8], 16)
-    assert config_id(spec, cfg) != config_id(cfg, spec)
+    assert config_id(spec, cfg) == 0xE2BD2DCE
+    assert config_id(cfg, spec) == 0x667DD4A3
+    assert hash_word("b89a26836c318eae90526433c420730fd8da2300c202b9c3cdb24b858bb533b3") == (
+        0xB89A2683
+    )
+
+
+def test_version_word_packs_major_minor_patch():
+    assert version_word("0.1.0") == 0x000100
+    assert version_word("2.15.3") == 0x020F03
+    assert version_word("1.2") == 0x010200
+    assert version_word("1.2.3rc1") == 0x010203
+    assert version_word("300.1.1") == 0xFF0101
 
 
 def test_header_and_markdown_agree(tmp_path):
@@ -139,3 +157,48 @@ def test_c_header_compiles_with_every_register(tmp_path):
         text=True,
     )
     assert run.returncode == 0, run.stderr
+
+
+def test_c_header_q_format_helpers_convert_like_golden(tmp_path):
+    """The header's ``_FROM_REAL`` / ``_TO_REAL`` macros, compiled and run, against
+    golden's QFormat (half-up on the magnitude, saturating) on both sides of each tie."""
+    import shutil
+    import subprocess
+    from fractions import Fraction
+
+    compiler = shutil.which("gcc") or shutil.which("cc")
+    assert compiler
+    c = constants_for(*write_tiny(tmp_path, arch="wavg"))
+    core = make_fuzzy_core(c)
+    core._MustUse__silence = True  # built only for its latency
+    header = render_c_header([make_map(c, core)])
+    fmt_in, fmt_out = c.input_formats[0], c.output_formats[0]
+    assert f"#define OFZ_TINY_IN_A_FRAC_BITS {fmt_in.frac_bits}u" in header
+    assert f"#define OFZ_TINY_IN_A_SIGNED {int(fmt_in.signed)}" in header
+    assert f"#define OFZ_TINY_OUT_Y_FRAC_BITS {fmt_out.frac_bits}u" in header
+    lsb = 1.0 / (1 << fmt_in.frac_bits)
+    xs = [0.0, lsb / 2, -lsb / 2, 1.5 * lsb, -1.5 * lsb, 0.49 * lsb, 3.3, -3.3, 1e9, -1e9]
+    words = [0, 1, 0xFFFF_FFFF, 0xFFFF_FFF0, 0x7F, 0x80]
+    body = ["#include <stdio.h>", '#include "octofuzz_regs.h"', "int main(void) {"]
+    body += [f'    printf("%u\\n", (unsigned)OFZ_TINY_IN_A_FROM_REAL({x!r}));' for x in xs]
+    body += [f'    printf("%.17g\\n", OFZ_TINY_OUT_Y_TO_REAL({w}u));' for w in words]
+    body += ["    return 0;", "}"]
+    (tmp_path / "octofuzz_regs.h").write_text(header)
+    (tmp_path / "q.c").write_text("\n".join(body) + "\n")
+    build = subprocess.run(
+        [compiler, "-std=c99", "-Wall", "-Wextra", "-Werror", "q.c", "-o", "q"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert build.returncode == 0, build.stderr
+    out = subprocess.run(["./q"], cwd=tmp_path, capture_output=True, text=True).stdout.split()
+    mask = (1 << fmt_in.width) - 1
+    want_in = [fmt_in.raw_from_fraction(Fraction(x), "half-up") & mask for x in xs]
+    assert [int(v) for v in out[: len(xs)]] == want_in
+    w = fmt_out.width
+    for word, text in zip(words, out[len(xs) :], strict=True):
+        raw = word & ((1 << w) - 1)
+        if fmt_out.signed and raw >> (w - 1):
+            raw -= 1 << w
+        assert float(text) == raw / (1 << fmt_out.frac_bits)
