@@ -123,6 +123,8 @@ def estimate_core(
         "ramb36": report.ramb36,
         "carry4": report.carry4,
         "lutram": report.lutram,
+        "srl": report.srl,
+        "top_fanout": [[name, n] for name, n in report.top_fanout],
         "logic_levels": report.logic_levels,
         "fmax_mhz_est": round(report.fmax_mhz_est, 1),
         "latency": core.latency,

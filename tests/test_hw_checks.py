@@ -33,8 +33,22 @@ def test_verilator_lint_wall_is_clean(tiny_rtl):
         assert all(f"// {rule}: " in vlt for rule, _, _ in checks.VLT_WAIVERS)
         checks.verilator_lint(cb.sv)
         checks.verilator_lint(
-            cb.axil_top, extra_files=[cb.axil_regs.with_suffix(".vlt"), cb.axil_regs]
+            cb.axil_top,
+            extra_files=[cb.axil_regs.with_suffix(".vlt"), cb.axil_regs],
+            language="1364-2005",
         )
+
+
+@pytest.mark.xdist_group("hw")
+def test_axil_top_is_plain_verilog_with_interface_parameters(tiny_rtl):
+    for cb in tiny_rtl.cores:
+        text = cb.axil_top.read_text()
+        assert cb.axil_top.suffix == ".v"
+        for word in ("logic", "always_ff", "always_comb", "always", "assign", "reg "):
+            assert word not in text.split("module", 1)[1], f"{word} in the thin top"
+        assert "PROTOCOL AXI4LITE, ADDR_WIDTH 12, DATA_WIDTH 32" in text
+        assert '"ASSOCIATED_BUSIF S_AXI, ASSOCIATED_RESET aresetn"' in text
+        assert '"POLARITY ACTIVE_LOW"' in text and '"SENSITIVITY LEVEL_HIGH"' in text
 
 
 @pytest.mark.xdist_group("hw")
@@ -45,6 +59,39 @@ def test_synth_xilinx_maps_the_cores(tiny_rtl):
         assert not [t for t in report.cells if t.startswith("$")], report.cells
         assert 0 < report.critical_ns < 20
         assert report.fmax_mhz_est == pytest.approx(1000 / report.critical_ns)
+
+
+@pytest.mark.xdist_group("hw")
+def test_synth_of_the_axil_top_counts_the_whole_top(tiny_rtl):
+    cb = next(cb for cb in tiny_rtl.cores if cb.architecture == "wavg")
+    core = checks.synth_xilinx([cb.sv], top=cb.name)
+    top = checks.synth_xilinx([cb.axil_regs, cb.axil_top], top=f"{cb.name}_axil")
+    # the core inside plus at least SCRATCH and RDATA (32 FF each) of the register file
+    assert top.dsp48e1 == core.dsp48e1 and top.ramb18 == core.ramb18
+    assert top.ff >= core.ff + 64, (top.ff, core.ff)
+    assert top.lut > core.lut
+
+
+def test_srl_counted_as_luts_and_fanout_reported(tmp_path):
+    # a 16-deep shift register without reset maps to one SRL16E per bit; `en` loads the 8
+    # SRLs and the 24 flip-flops of w (w's taps are all outputs: no SRL)
+    v = tmp_path / "srl.v"
+    v.write_text(
+        "module srl(input wire clk, input wire en, input wire [7:0] d, output reg [7:0] q,\n"
+        "           output reg [23:0] w);\n"
+        "  reg [7:0] s [0:15];\n"
+        "  integer i;\n"
+        "  always @(posedge clk) if (en) begin\n"
+        "    for (i = 15; i > 0; i = i - 1) s[i] <= s[i - 1];\n"
+        "    s[0] <= d; q <= s[15]; w <= {w[15:0], d};\n"
+        "  end\n"
+        "endmodule\n"
+    )
+    report = checks.synth_xilinx([v], top="srl")
+    assert report.srl >= 8, report.cells
+    assert report.lut >= report.srl
+    name, loads = report.top_fanout[0]
+    assert name == "en" and loads >= 8 + 24, report.top_fanout  # q may fold into the SRLs
 
 
 def test_pyslang_reports_errors(tmp_path):
