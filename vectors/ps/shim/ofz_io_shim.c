@@ -134,7 +134,8 @@ int ofz_io_init(void)
 
 void ofz_write32(uint32_t offset, uint32_t value)
 {
-    if (offset / 4u >= SHIM_REG_WORDS || offset % 4u != 0u) {
+    offset &= ~3u; /* word-address decode, as the RTL: any byte address reaches its word */
+    if (offset / 4u >= SHIM_REG_WORDS) {
         return; /* unmapped: ignored, as in the RTL */
     }
     if (offset == OFZ_PS_CTRL_OFFSET) {
@@ -159,8 +160,9 @@ void ofz_write32(uint32_t offset, uint32_t value)
 
 uint32_t ofz_read32(uint32_t offset)
 {
-    if (offset / 4u >= SHIM_REG_WORDS || offset % 4u != 0u) {
-        return 0u;
+    offset &= ~3u; /* word-address decode, as the RTL */
+    if (offset / 4u >= SHIM_REG_WORDS) {
+        return 0u; /* unmapped: 0, as in the RTL */
     }
     return regs[offset / 4u];
 }
