@@ -208,8 +208,10 @@ def test_estimate_cache(tmp_path):
             ramb36=0,
             carry4=2,
             lutram=0,
+            srl=4,
             logic_levels=3,
             fmax_mhz_est=123.456,
+            top_fanout=[("en", 7), ("rst", 5)],
         )
 
     q8 = load_fixed_config("paper-q8-wavg", SPEC)
@@ -218,6 +220,7 @@ def test_estimate_cache(tmp_path):
     assert calls == ["octofuzz_estimate"]
     assert (first["cached"], again["cached"]) == (False, True)
     assert again["lut"] == 10 and again["fmax_mhz_est"] == 123.5 and again["ii"] == 1
+    assert again["srl"] == 4 and again["top_fanout"] == [["en", 7], ["rst", 5]]
     from dataclasses import replace
 
     renamed = replace(q8, name="other", source="elsewhere.toml", source_sha256="0" * 64)
