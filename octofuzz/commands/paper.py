@@ -21,8 +21,18 @@ def register(tree) -> None:
     p.add_argument(
         "--variants",
         action="store_true",
-        help="also evaluate every Figure-5 interpretation tried (docs/paper.md)",
+        help="also evaluate every Figure-5 interpretation tried (docs/paper.md) and search "
+        "Table 3-consistent shapes for the best fit (differential evolution)",
     )
+    p.add_argument(
+        "--budget",
+        type=int,
+        default=2000,
+        metavar="N",
+        help="engine evaluations each of the two --variants searches may spend "
+        "(default 2000: about 85 s of CPU for both)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the --variants search")
     p.set_defaults(func=run)
 
 
@@ -52,6 +62,8 @@ def run(args) -> int:
     )
     from golden.spec_loader import load_spec
 
+    if args.variants:
+        _check_search_options(args.budget, args.seed)
     spec = load_spec(args.spec)
     if spec.input_names != ("dtheta", "dphi") or set(spec.output_names) != set(TABLE4_RPM):
         raise SpecError(
@@ -89,4 +101,51 @@ def run(args) -> int:
         print(_table(vrows))
         for key, (what, _, _) in FIGURE5_VARIANTS.items():
             print(f"  {key}: {what}")
+        _print_fit(spec, args.budget, args.seed)
     return 0
+
+
+#: Largest --budget accepted: about 35 min of CPU per search.
+MAX_BUDGET = 100_000
+
+
+def _check_search_options(budget: int, seed: int) -> None:
+    from golden.errors import UserError
+
+    if not 1 <= budget <= MAX_BUDGET:
+        raise UserError(f"--budget {budget}: must be between 1 and {MAX_BUDGET} evaluations")
+    if seed < 0:
+        raise UserError(f"--seed {seed}: must be >= 0")
+
+
+def _print_fit(spec, budget: int, seed: int) -> None:
+    from golden.paper_fit import fit_table4
+
+    for family in ("inside", "exact"):
+        _print_one_fit(fit_table4(spec, family=family, budget=budget, seed=seed))
+
+
+_FAMILY_TEXT = {
+    "inside": "every set's support inside its Table 3 range",
+    "exact": "Table 3's ranges are the supports (NS, PS feet at their range ends)",
+}
+
+
+def _print_one_fit(fit) -> None:
+    from golden.paper_fit import plausibility
+    from golden.paper_numbers import table4_rows
+
+    print(
+        f"\nBest fit, {_FAMILY_TEXT[fit.family]} (differential evolution, "
+        f"{fit.evaluations} evaluations, seed {fit.seed}): rms diff {fit.rms_rpm:.1f} rpm"
+    )
+    var = fit.spec.inputs[0]
+    for name in ("NS", "Z", "PS"):
+        fs = var.sets[var.set_index(name)]
+        print(f"  {name} = {fs.shape}({', '.join(f'{v:.3f}' for v in fs.params)}) deg")
+    got = [f"{name} {e:.2f}" for name, _, e in table4_rows(fit.spec)]
+    print("  outputs (rpm): " + ", ".join(got))
+    ok, facts = plausibility(fit.spec)
+    print(f"  a plausible reading of Table 3: {'yes' if ok else 'no'}")
+    for fact in facts:
+        print(f"    {fact}")
