@@ -160,7 +160,7 @@ def test_the_policy_covers_every_name_the_generators_make():
     made |= {f.name for f in vs.input_layout.fields + vs.expected_layout.fields}
     made |= {name[2:] for name in stream_signature(constants).members}  # s_ / m_ prefixes
     rmap = fuzzy_register_map(
-        constants, core="octofuzz_paper_q", spec_sha256="0", config_sha256="0", latency=1
+        constants, core="octofuzz_paper_q", spec_sha256="0", config_sha256="0", latency=1, ii=1
     )
     made |= {f.name for f in rmap.by_name("FLAGS").fields}
     made |= set(FuzzyFixedController.raw_columns(SimpleNamespace(spec=spec)))
