@@ -3,7 +3,9 @@
 
 Used by ``octofuzz rtl`` and ``octofuzz synth``. Per fixed config: the stream core
 ``octofuzz_<config>.sv``, its AXI4-Lite register block ``octofuzz_<config>_axil_regs.sv`` and
-the thin SystemVerilog top ``octofuzz_<config>_axil.sv``; per Hopfield spec its core; then
+the thin SystemVerilog top ``octofuzz_<config>_axil.sv``, its AXI4-Stream block
+``octofuzz_<config>_axis_core.sv`` and thin top ``octofuzz_<config>_axis.sv``; per Hopfield
+spec its core; then
 ``octofuzz_regs.h``, ``regmap.md``, a Verilator waiver file ``<module>.vlt`` beside each
 Amaranth-emitted ``.sv`` and ``manifest.json``. Every input is loaded and validated before
 the first file is written; each file is written atomically.
@@ -33,6 +35,10 @@ class CoreBuild:
     ports: list[dict] = field(default_factory=list)
     axil_top: Path | None = None
     axil_regs: Path | None = None
+    axis_top: Path | None = None
+    axis_core: Path | None = None
+    axis_latency: int | None = None
+    axis_packing: dict | None = None
 
 
 @dataclass
@@ -107,6 +113,8 @@ def build_rtl(
     from golden.spec_loader import load_spec
     from hw import checks
     from hw.axil import AxiLiteFuzzy, render_sv_top
+    from hw.axis import AxiStreamFuzzy
+    from hw.axis import render_sv_top as render_axis_top
     from hw.emit import emit_sv, write_manifest, write_text_atomic
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
 
@@ -157,6 +165,13 @@ def build_rtl(
             out_dir / f"{name}_axil.sv", render_sv_top(top=f"{name}_axil", inner=regs_name)
         )
         files.append(top)
+        axis = AxiStreamFuzzy(core=make_fuzzy_core(constants))
+        axis_core = emit_sv(axis, name=f"{name}_axis_core", out_dir=out_dir)
+        axis_top = write_text_atomic(
+            out_dir / f"{name}_axis.sv",
+            render_axis_top(top=f"{name}_axis", inner=f"{name}_axis_core", packing=axis.packing),
+        )
+        files += [axis_core, checks.write_waivers(axis_core), axis_top]
         cores.append(
             CoreBuild(
                 name=name,
@@ -168,6 +183,10 @@ def build_rtl(
                 ports=core_ports(core),
                 axil_top=top,
                 axil_regs=regs,
+                axis_top=axis_top,
+                axis_core=axis_core,
+                axis_latency=axis.latency,
+                axis_packing=axis.packing.as_dict(),
             )
         )
     for _arg, _hspec, core, name in hopfield:
@@ -195,6 +214,11 @@ def build_rtl(
                 checks.pyslang_compile([core.axil_top, core.axil_regs])
                 checks.verilator_lint(
                     core.axil_top, extra_files=[core.axil_regs.with_suffix(".vlt"), core.axil_regs]
+                )
+            if core.axis_top is not None:
+                checks.pyslang_compile([core.axis_top, core.axis_core])
+                checks.verilator_lint(
+                    core.axis_top, extra_files=[core.axis_core.with_suffix(".vlt"), core.axis_core]
                 )
 
     # sources as the user named them (a built-in name, or a path, made relative): the same
@@ -237,6 +261,10 @@ def build_rtl(
                     "ii": cb.ii,
                     "axil_top": cb.axil_top.name,
                     "axil_regs": cb.axil_regs.name,
+                    "axis_top": cb.axis_top.name,
+                    "axis_core": cb.axis_core.name,
+                    "axis_latency": cb.axis_latency,
+                    "axis_packing": cb.axis_packing,
                 }
             )
         else:

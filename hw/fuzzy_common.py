@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 from amaranth.hdl import Const, Module, Mux, Value, signed, unsigned
-from amaranth.lib import memory
+from amaranth.lib import data, memory
 from amaranth.lib.wiring import In, Out, Signature
 
 from golden.errors import ConfigError
@@ -28,6 +28,7 @@ __all__ = [
     "ROM_STAGE",
     "shape_of",
     "stream_signature",
+    "result_layout",
     "check_supported",
     "build_front_end",
     "round_shift",
@@ -66,6 +67,18 @@ def stream_signature(c) -> Signature:
         members[f"m_{name}_saturated"] = Out(1)
     members["m_no_rule_fired"] = Out(1)
     return Signature(members)
+
+
+def result_layout(c) -> data.StructLayout:
+    """One result of a core as a struct, fields LSB first: the outputs (their formats), then
+    ``<input>_saturated`` per input, then ``no_rule_fired`` (the ``m_*`` ports without ``m_``)."""
+    fields = {}
+    for name, fmt in zip(c.output_names, c.output_formats, strict=True):
+        fields[name] = shape_of(fmt)
+    for name in c.input_names:
+        fields[f"{name}_saturated"] = unsigned(1)
+    fields["no_rule_fired"] = unsigned(1)
+    return data.StructLayout(fields)
 
 
 def check_supported(c) -> None:

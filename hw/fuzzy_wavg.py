@@ -14,9 +14,13 @@ share one sum; equal ``(group, |centroid|)`` products share one multiplier; outp
 per-rule coefficient vectors are equal or opposite (``dW3R = -dW1R`` in the paper) share one
 numerator and one divider, the sign being applied per output before its clamp.
 
-Handshake: ``en = m_ready | ~m_valid`` advances every stage at once (``s_ready = en``);
-``m_valid`` is a register, so there is no combinational path from ``m_ready`` to ``m_valid``;
-a stalled pipeline holds every stage. Synchronous reset clears the valid bits only.
+Handshake: the last stage feeds a :class:`hw.skid.SkidBuffer` whose registered ``i.ready`` is
+the pipeline enable ``en`` (every stage advances at once, ``s_ready = en``): ``en`` is one
+flip-flop driving the clock enables of the whole datapath (no logic between ``m_ready`` and
+them, so a consumer's ready never lands on that high fan-out net), and ``m_valid``, ``m_*``
+and ``s_ready`` are registers (no combinational path from ``m_ready`` to ``s_ready`` or
+``m_valid``). A stall holds every stage; the skid register catches the result that was
+already on its way. Synchronous reset clears the valid bits only.
 """
 
 from __future__ import annotations
@@ -30,11 +34,13 @@ from hw.fuzzy_common import (
     build_sparse_front_end,
     check_supported,
     finish_output,
+    result_layout,
     sparse_windows,
     stream_signature,
     strength_groups,
 )
 from hw.pipeline import Pipeline, Staged, discard, share_pair_sums
+from hw.skid import SkidBuffer
 
 __all__ = ["WavgPlan", "FuzzyWavgCore"]
 
@@ -151,8 +157,9 @@ class FuzzyWavgCore(wiring.Component):
 
     def _build(self, m: Module) -> int:
         c, plan = self.constants, self.plan
-        en = Signal()
-        m.d.comb += [en.eq(self.m_ready | ~self.m_valid), self.s_ready.eq(en)]
+        m.submodules.out_skid = skid = SkidBuffer(shape=result_layout(c))
+        en = skid.i.ready
+        m.d.comb += self.s_ready.eq(en)
         p = Pipeline(m, en)
         x = [getattr(self, f"s_{n}") for n in c.input_names]
         d_bits = c.denominator_bits
@@ -189,11 +196,12 @@ class FuzzyWavgCore(wiring.Component):
                 neg = p.comb(lambda v: ~v, neg, name=f"neg_o{o}")
             outs.append(finish_output(p, c, o, q, neg, zero))
         last = max(s.stage for s in outs)
+        result = skid.i.payload
         for o, name in enumerate(c.output_names):
-            m.d.comb += getattr(self, f"m_{name}").eq(p.at(outs[o], last))
+            m.d.comb += result[name].eq(p.at(outs[o], last))
         for i, name in enumerate(c.input_names):
-            m.d.comb += getattr(self, f"m_{name}_saturated").eq(p.at(sat[i], last))
-        m.d.comb += self.m_no_rule_fired.eq(p.at(zero, last))
+            m.d.comb += result[f"{name}_saturated"].eq(p.at(sat[i], last))
+        m.d.comb += result.no_rule_fired.eq(p.at(zero, last))
 
         valid = self.s_valid
         for k in range(last):
@@ -201,8 +209,12 @@ class FuzzyWavgCore(wiring.Component):
             with m.If(en):
                 m.d.sync += nxt.eq(valid)
             valid = nxt
-        m.d.comb += self.m_valid.eq(valid)
-        return last
+        m.d.comb += [skid.i.valid.eq(valid), skid.o.ready.eq(self.m_ready)]
+        m.d.comb += self.m_valid.eq(skid.o.valid)
+        for name in [*c.output_names, *(f"{n}_saturated" for n in c.input_names)]:
+            m.d.comb += getattr(self, f"m_{name}").eq(skid.o.payload[name])
+        m.d.comb += self.m_no_rule_fired.eq(skid.o.payload.no_rule_fired)
+        return last + 1  # + the skid buffer's output register
 
     def _dense_sums(self, m, p, x):
         """All rules: den, one sum per distinct group, products, signed sums per base."""

@@ -27,14 +27,15 @@ __all__ = ["SkidBuffer"]
 
 
 class SkidBuffer(wiring.Component):
-    """Fully registered skid buffer for payloads of shape ``shape``.
+    """Fully registered skid buffer for payloads of shape ``shape`` (a shape or a layout).
 
     Ports: ``i`` (``In(stream.Signature(shape))``), ``o`` (``Out(stream.Signature(shape))``);
     clocked in ``sync``. See the module docstring for the timing.
     """
 
     def __init__(self, *, shape):
-        self.shape = Shape.cast(shape)
+        Shape.cast(shape)  # refuses what is not a shape; a layout stays one (payload is a View)
+        self.shape = shape
         super().__init__(
             {
                 "i": In(stream.Signature(self.shape)),

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """The three checks of the emitted SystemVerilog (pyslang, verilator -Wall, synth_xilinx),
-on the tiny configs of both architectures and their AXI4-Lite tops, plus proofs that each
-check can fail and a hand-computed timing estimate."""
+on the tiny configs of both architectures and their AXI4-Lite and AXI4-Stream tops, plus
+proofs that each check can fail and a hand-computed timing estimate."""
 
 import pytest
 from hw_fixtures import write_tiny
@@ -23,6 +23,7 @@ def test_pyslang_compiles_every_file(tiny_rtl):
     for cb in tiny_rtl.cores:
         checks.pyslang_compile([cb.sv])
         checks.pyslang_compile([cb.axil_top, cb.axil_regs])
+        checks.pyslang_compile([cb.axis_top, cb.axis_core])
 
 
 @pytest.mark.xdist_group("hw")
@@ -34,6 +35,9 @@ def test_verilator_lint_wall_is_clean(tiny_rtl):
         checks.verilator_lint(cb.sv)
         checks.verilator_lint(
             cb.axil_top, extra_files=[cb.axil_regs.with_suffix(".vlt"), cb.axil_regs]
+        )
+        checks.verilator_lint(
+            cb.axis_top, extra_files=[cb.axis_core.with_suffix(".vlt"), cb.axis_core]
         )
 
 

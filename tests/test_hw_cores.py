@@ -123,10 +123,10 @@ def assert_latency_and_ii(core):
 
 @pytest.mark.parametrize("config", ["paper-q8-wavg", "paper-q8", "paper-q"])
 def test_latency_and_ii_as_documented(config):
-    """docs/hardware.md: paper-q8-wavg 25 / 1, paper-q8 49 / 16, paper-q 99 / 64."""
+    """docs/hardware.md: paper-q8-wavg 26 / 1, paper-q8 49 / 16, paper-q 99 / 64."""
     core = make_fuzzy_core(paper_constants(config))
     assert (core.latency, core.ii) == {
-        "paper-q8-wavg": (25, 1),
+        "paper-q8-wavg": (26, 1),
         "paper-q8": (49, 16),
         "paper-q": (99, 64),
     }[config]

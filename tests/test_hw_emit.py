@@ -115,6 +115,9 @@ def test_manifest_has_hashes_and_no_absolute_paths(tmp_path, monkeypatch):
         "octofuzz_tiny_wavg.vlt",
         "octofuzz_tiny_wavg_axil.sv",
         "octofuzz_tiny_wavg_axil_regs.sv",
+        "octofuzz_tiny_wavg_axis.sv",
+        "octofuzz_tiny_wavg_axis_core.sv",
+        "octofuzz_tiny_wavg_axis_core.vlt",
         "octofuzz_regs.h",
         "regmap.md",
     } <= names

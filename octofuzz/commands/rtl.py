@@ -47,6 +47,10 @@ def run(args) -> int:
         print(f"{cb.sv}{extra}")
         if cb.axil_top is not None:
             print(f"{cb.axil_top} (AXI4-Lite top) + {cb.axil_regs}")
+        if cb.axis_top is not None:
+            print(
+                f"{cb.axis_top} (AXI4-Stream top, latency {cb.axis_latency} clk) + {cb.axis_core}"
+            )
     print(
         f"{build.out_dir}/octofuzz_regs.h, regmap.md, manifest.json "
         f"({len(build.files)} files)"
