@@ -8,7 +8,7 @@
                  └─ tlast ─► FIFO (one entry per inference in flight) ─┘
 
 * ``s_axis_tready``, ``m_axis_tvalid``, ``m_axis_tdata`` and ``m_axis_tlast`` are registers
-  (AND-ed with ``~rst``, so that they are low in every reset clock): there is no
+  (the first two AND-ed with ``aresetn``, so that they are low in every reset clock): no
   combinational path from ``m_axis_tready`` to ``s_axis_tready``; ``m_axis_tready`` reaches
   only flip-flop inputs.
 * One beat = one inference: ``s_axis_tdata`` carries every input, ``m_axis_tdata`` every
@@ -17,6 +17,8 @@
   No TKEEP/TSTRB (every byte of every beat is data; AXI4-Stream's default when absent), no
   TUSER/TID/TDEST (an AXI DMA drops them; the flags the PS needs are in ``tdata``).
 * ``latency`` = core latency + 2 (the two skid buffers), ``ii`` = the core's.
+* ``aclk`` / ``aresetn`` (active low, synchronous) are ports of the emitted module itself, as
+  in the AXI4-Lite tops; :func:`render_axis_top` writes the Verilog-2001 Vivado top.
 
 Packing (:func:`stream_packing`), the same rule for both directions, fields in order:
 inputs (in spec order) in ``s_axis_tdata``; outputs (spec order), then ``flags`` in
@@ -35,14 +37,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from amaranth.hdl import Cat, Const, Module, ResetSignal, Value
+from amaranth.hdl import Cat, ClockDomain, Const, Module, ResetInserter, Value
 from amaranth.lib import data, wiring
 from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.wiring import In, Out
 
 from hw.skid import SkidBuffer
 
-__all__ = ["StreamField", "StreamPacking", "stream_packing", "AxiStreamFuzzy", "render_sv_top"]
+__all__ = ["StreamField", "StreamPacking", "stream_packing", "AxiStreamFuzzy", "render_axis_top"]
 
 
 @dataclass(frozen=True)
@@ -142,9 +144,11 @@ def _extend(value, width: int, container: int, signed: bool) -> Value:
 class AxiStreamFuzzy(wiring.Component):
     """AXI4-Stream slave ``s_axis`` / master ``m_axis`` around ``core`` (a fuzzy stream core).
 
-    Ports (flat, AXI names): ``s_axis_tdata`` / ``tvalid`` / ``tready`` / ``tlast`` in,
-    ``m_axis_tdata`` / ``tvalid`` / ``tready`` / ``tlast`` out, in the ``sync`` domain
-    (``clk``, synchronous active-high ``rst``).
+    Ports (flat, AXI names): ``aclk``, ``aresetn`` (active low, synchronous to ``aclk``),
+    ``s_axis_tdata`` / ``tvalid`` / ``tready`` / ``tlast`` in, ``m_axis_tdata`` / ``tvalid`` /
+    ``tready`` / ``tlast`` out. Like the AXI4-Lite tops (:mod:`hw.axil_regfile`), the module
+    clocks a reset-less ``sync`` domain from ``aclk`` and resets everything from ``aresetn``
+    explicitly, so its ports are exactly these and the Vivado top has no logic.
     """
 
     def __init__(self, *, core):
@@ -158,6 +162,8 @@ class AxiStreamFuzzy(wiring.Component):
         p = self.packing
         super().__init__(
             {
+                "aclk": In(1),
+                "aresetn": In(1),
                 "s_axis_tdata": In(p.in_width),
                 "s_axis_tvalid": In(1),
                 "s_axis_tready": Out(1),
@@ -171,21 +177,24 @@ class AxiStreamFuzzy(wiring.Component):
 
     def elaborate(self, platform):
         m = Module()
+        m.domains.sync = cd = ClockDomain("sync", reset_less=True)
+        m.d.comb += cd.clk.eq(self.aclk)
+        inner = Module()  # everything below is reset by aresetn
+        m.submodules.stream = ResetInserter({"sync": ~self.aresetn})(inner)
         core, c, p = self.core, self.core.constants, self.packing
-        m.submodules.core = core
+        inner.submodules.core = core
         beat_in = data.StructLayout({"tdata": p.in_width, "tlast": 1})
         beat_out = data.StructLayout({"tdata": p.out_width, "tlast": 1})
-        m.submodules.in_skid = in_skid = SkidBuffer(shape=beat_in)
-        m.submodules.out_skid = out_skid = SkidBuffer(shape=beat_out)
-        m.submodules.tlast_fifo = tlast = SyncFIFO(width=1, depth=self.tlast_depth)
-        running = ~ResetSignal()
+        inner.submodules.in_skid = in_skid = SkidBuffer(shape=beat_in)
+        inner.submodules.out_skid = out_skid = SkidBuffer(shape=beat_out)
+        inner.submodules.tlast_fifo = tlast = SyncFIFO(width=1, depth=self.tlast_depth)
 
         # ---- s_axis -> skid -> core (the core takes a beat only while its tlast has room)
         m.d.comb += [
             in_skid.i.valid.eq(self.s_axis_tvalid),
             in_skid.i.payload.tdata.eq(self.s_axis_tdata),
             in_skid.i.payload.tlast.eq(self.s_axis_tlast),
-            self.s_axis_tready.eq(in_skid.i.ready & running),
+            self.s_axis_tready.eq(in_skid.i.ready & self.aresetn),
             core.s_valid.eq(in_skid.o.valid & tlast.w_rdy),
             in_skid.o.ready.eq(core.s_ready & tlast.w_rdy),
             tlast.w_en.eq(core.s_valid & core.s_ready),
@@ -214,7 +223,7 @@ class AxiStreamFuzzy(wiring.Component):
             out_skid.i.payload.tlast.eq(tlast.r_data),
             core.m_ready.eq(out_skid.i.ready),
             tlast.r_en.eq(core.m_valid & core.m_ready),
-            self.m_axis_tvalid.eq(out_skid.o.valid & running),
+            self.m_axis_tvalid.eq(out_skid.o.valid & self.aresetn),
             self.m_axis_tdata.eq(out_skid.o.payload.tdata),
             self.m_axis_tlast.eq(out_skid.o.payload.tlast),
             out_skid.o.ready.eq(self.m_axis_tready),
@@ -222,62 +231,34 @@ class AxiStreamFuzzy(wiring.Component):
         return m
 
 
-def render_sv_top(*, top: str, inner: str, packing: StreamPacking) -> str:
-    """Thin top ``top`` for Vivado around the emitted stream block ``inner``: ``aclk``,
-    ``aresetn`` (active low, synchronous), ``S_AXIS`` and ``M_AXIS`` with Xilinx interface
-    attributes. Plain Verilog-2001 (also valid SystemVerilog)."""
-    ports = (
-        # name, direction, width
-        ("s_axis_tdata", "input", packing.in_width),
-        ("s_axis_tvalid", "input", 1),
-        ("s_axis_tready", "output", 1),
-        ("s_axis_tlast", "input", 1),
-        ("m_axis_tdata", "output", packing.out_width),
-        ("m_axis_tvalid", "output", 1),
-        ("m_axis_tready", "input", 1),
-        ("m_axis_tlast", "output", 1),
+def render_axis_top(*, top: str, inner: str, packing: StreamPacking) -> str:
+    """The Verilog-2001 Vivado top ``top`` (no logic) around the emitted stream block ``inner``:
+    ``aclk`` (ASSOCIATED_BUSIF S_AXIS:M_AXIS, ASSOCIATED_RESET aresetn), ``aresetn`` (active
+    low), ``S_AXIS`` (slave) and ``M_AXIS`` (master) with TDATA, TVALID, TREADY, TLAST."""
+    from hw.verilog_top import AxisPort, Clock, Pin, Reset, render_verilog_top
+
+    def stream(bus, prefix, role, width):
+        forward, back = ("input", "output") if role == "slave" else ("output", "input")
+        pins = (
+            Pin(f"{prefix}_tdata", forward, width, logical="TDATA"),
+            Pin(f"{prefix}_tvalid", forward, logical="TVALID"),
+            Pin(f"{prefix}_tready", back, logical="TREADY"),
+            Pin(f"{prefix}_tlast", forward, logical="TLAST"),
+        )
+        return AxisPort(bus=bus, pins=pins, role=role)
+
+    return render_verilog_top(
+        top=top,
+        inner=inner,
+        groups=[
+            Clock(Pin("aclk", "input"), busifs=("S_AXIS", "M_AXIS"), reset="aresetn"),
+            Reset(Pin("aresetn", "input"), active_low=True),
+            stream("S_AXIS", "s_axis", "slave", packing.in_width),
+            stream("M_AXIS", "m_axis", "master", packing.out_width),
+        ],
+        description=(
+            "AXI4-Stream top (e.g. between the MM2S and S2MM streams of an AXI DMA); aresetn is\n"
+            "active low and synchronous to aclk (proc_sys_reset), taken by the inner module.\n"
+            "tdata packing: docs/hardware.md and manifest.json (cores[].axis_packing)."
+        ),
     )
-    params = {
-        "S_AXIS": f"XIL_INTERFACENAME S_AXIS, TDATA_NUM_BYTES {packing.in_width // 8}, "
-        "HAS_TREADY 1, HAS_TLAST 1, HAS_TKEEP 0, HAS_TSTRB 0, TUSER_WIDTH 0, TID_WIDTH 0, "
-        "TDEST_WIDTH 0",
-        "M_AXIS": f"XIL_INTERFACENAME M_AXIS, TDATA_NUM_BYTES {packing.out_width // 8}, "
-        "HAS_TREADY 1, HAS_TLAST 1, HAS_TKEEP 0, HAS_TSTRB 0, TUSER_WIDTH 0, TID_WIDTH 0, "
-        "TDEST_WIDTH 0",
-    }
-    lines = [
-        "// SPDX-License-Identifier: MIT",
-        f"// {top}: AXI4-Stream top for Vivado (e.g. between the MM2S and",
-        "// S2MM streams of an AXI DMA). Generated by octofuzz hw.axis; do not edit.",
-        f"// Instantiates {inner} (emitted from Amaranth).",
-        "// aresetn is active low and synchronous to aclk (proc_sys_reset).",
-        "// tdata packing: docs/hardware.md and manifest.json (cores[].axis_packing).",
-        "`default_nettype none",
-        f"module {top} (",
-        '  (* X_INTERFACE_INFO = "xilinx.com:signal:clock:1.0 aclk CLK" *)',
-        '  (* X_INTERFACE_PARAMETER = "XIL_INTERFACENAME aclk, ASSOCIATED_BUSIF S_AXIS:M_AXIS, '
-        'ASSOCIATED_RESET aresetn" *)',
-        "  input  wire aclk,",
-        '  (* X_INTERFACE_INFO = "xilinx.com:signal:reset:1.0 aresetn RST" *)',
-        '  (* X_INTERFACE_PARAMETER = "XIL_INTERFACENAME aresetn, POLARITY ACTIVE_LOW" *)',
-        "  input  wire aresetn,",
-    ]
-    for k, (name, direction, width) in enumerate(ports):
-        bus, sig = name[:6].upper(), name[7:].upper()
-        lines.append(f'  (* X_INTERFACE_INFO = "xilinx.com:interface:axis:1.0 {bus} {sig}" *)')
-        if sig == "TDATA":
-            lines.append(f'  (* X_INTERFACE_PARAMETER = "{params[bus]}" *)')
-        rng = f"[{width - 1}:0] " if width > 1 else ""
-        sep = "," if k < len(ports) - 1 else ""
-        lines.append(f"  {direction:6s} wire {rng}{name}{sep}")
-    lines += [
-        ");",
-        f"  {inner} u_stream (",
-        "    .clk(aclk),",
-        "    .rst(~aresetn),",
-    ]
-    for k, (name, _direction, _width) in enumerate(ports):
-        sep = "," if k < len(ports) - 1 else ""
-        lines.append(f"    .{name}({name}){sep}")
-    lines += ["  );", "endmodule", "`default_nettype wire", ""]
-    return "\n".join(lines)

@@ -116,6 +116,12 @@ def run_top(top, beats, *, p_valid, p_ready, seed, probe):
     async def bench(ctx):
         k, cycle = 0, 0
         valid = False
+        ctx.set(top.aresetn, 0)
+        for _ in range(3):
+            # nothing ready or valid in a reset clock
+            assert not ctx.get(top.s_axis_tready) and not ctx.get(top.m_axis_tvalid)
+            await ctx.posedge(top.aclk)
+        ctx.set(top.aresetn, 1)
         while len(got) < len(beats):
             assert cycle < 40 * len(beats) + 400, "stream stuck"
             if not valid and k < len(beats) and rng.random() < p_valid:
@@ -140,11 +146,18 @@ def run_top(top, beats, *, p_valid, p_ready, seed, probe):
             if m_valid and ready:
                 t_out.append(cycle)
                 got.append((ctx.get(top.m_axis_tdata), ctx.get(top.m_axis_tlast)))
-            await ctx.tick()
+            await ctx.posedge(top.aclk)
             cycle += 1
 
+    async def clock(ctx):
+        while True:
+            ctx.set(top.aclk, 0)
+            await ctx.delay(5e-9)
+            ctx.set(top.aclk, 1)
+            await ctx.delay(5e-9)
+
     sim = Simulator(top)
-    sim.add_clock(1e-8)
+    sim.add_process(clock)
     sim.add_testbench(bench)
     sim.run()
     return got, t_in, t_out, leaks

@@ -37,7 +37,9 @@ def test_verilator_lint_wall_is_clean(tiny_rtl):
             cb.axil_top, extra_files=[cb.axil_regs.with_suffix(".vlt"), cb.axil_regs]
         )
         checks.verilator_lint(
-            cb.axis_top, extra_files=[cb.axis_core.with_suffix(".vlt"), cb.axis_core]
+            cb.axis_top,
+            extra_files=[cb.axis_core.with_suffix(".vlt"), cb.axis_core],
+            language="1364-2005",
         )
 
 

@@ -113,9 +113,9 @@ def test_manifest_has_hashes_and_no_absolute_paths(tmp_path, monkeypatch):
     assert {
         "octofuzz_tiny_wavg.sv",
         "octofuzz_tiny_wavg.vlt",
-        "octofuzz_tiny_wavg_axil.sv",
+        "octofuzz_tiny_wavg_axil.v",
         "octofuzz_tiny_wavg_axil_regs.sv",
-        "octofuzz_tiny_wavg_axis.sv",
+        "octofuzz_tiny_wavg_axis.v",
         "octofuzz_tiny_wavg_axis_core.sv",
         "octofuzz_tiny_wavg_axis_core.vlt",
         "octofuzz_regs.h",
