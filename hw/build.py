@@ -3,7 +3,8 @@
 
 Used by ``octofuzz rtl`` and ``octofuzz synth``. Per fixed config: the stream core
 ``octofuzz_<config>.sv``, its AXI4-Lite register block ``octofuzz_<config>_axil_regs.sv`` and
-the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`hw.verilog_top`);
+the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`hw.verilog_top`), its
+AXI4-Stream block ``octofuzz_<config>_axis_core.sv`` and top ``octofuzz_<config>_axis.v``;
 per Hopfield spec its core, its bus module and top (same names); then
 ``octofuzz_regs.h``, ``regmap.md``, a Verilator waiver file ``<module>.vlt`` beside each
 Amaranth-emitted ``.sv`` and ``manifest.json``. Every input is loaded and validated before
@@ -34,6 +35,10 @@ class CoreBuild:
     ports: list[dict] = field(default_factory=list)
     axil_top: Path | None = None
     axil_regs: Path | None = None
+    axis_top: Path | None = None
+    axis_core: Path | None = None
+    axis_latency: int | None = None
+    axis_packing: dict | None = None
 
 
 @dataclass
@@ -110,6 +115,7 @@ def build_rtl(
     from hw import checks
     from hw.axil import STREAM_TOP_WAIVERS, AxiLiteFuzzy, render_axil_top
     from hw.axil_regfile import BUS_WAIVERS
+    from hw.axis import AxiStreamFuzzy, render_axis_top
     from hw.emit import emit_sv, write_manifest
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
 
@@ -161,6 +167,13 @@ def build_rtl(
             out_dir / f"{name}_axil.v", render_axil_top(top=f"{name}_axil", inner=regs_name)
         )
         files.append(top)
+        axis = AxiStreamFuzzy(core=make_fuzzy_core(constants))
+        axis_core = emit_sv(axis, name=f"{name}_axis_core", out_dir=out_dir)
+        axis_top = write_text_atomic(
+            out_dir / f"{name}_axis.v",
+            render_axis_top(top=f"{name}_axis", inner=f"{name}_axis_core", packing=axis.packing),
+        )
+        files += [axis_core, checks.write_waivers(axis_core), axis_top]
         cores.append(
             CoreBuild(
                 name=name,
@@ -172,6 +185,10 @@ def build_rtl(
                 ports=core_ports(core),
                 axil_top=top,
                 axil_regs=regs,
+                axis_top=axis_top,
+                axis_core=axis_core,
+                axis_latency=axis.latency,
+                axis_packing=axis.packing.as_dict(),
             )
         )
     for _arg, hspec, core, name in hopfield:
@@ -222,6 +239,13 @@ def build_rtl(
                     extra_files=[core.axil_regs.with_suffix(".vlt"), core.axil_regs],
                     language="1364-2005",
                 )
+            if core.axis_top is not None:
+                checks.pyslang_compile([core.axis_top, core.axis_core])
+                checks.verilator_lint(
+                    core.axis_top,
+                    extra_files=[core.axis_core.with_suffix(".vlt"), core.axis_core],
+                    language="1364-2005",
+                )
 
     # sources as the user named them (a built-in name, or a path, made relative): the same
     # command in two checkouts gives the same manifest
@@ -263,6 +287,10 @@ def build_rtl(
                     "ii": cb.ii,
                     "axil_top": cb.axil_top.name,
                     "axil_regs": cb.axil_regs.name,
+                    "axis_top": cb.axis_top.name,
+                    "axis_core": cb.axis_core.name,
+                    "axis_latency": cb.axis_latency,
+                    "axis_packing": cb.axis_packing,
                 }
             )
         else:

@@ -69,6 +69,11 @@ def run(args) -> int:
             print(
                 f"{shown(cb.axil_top, tmp, out)} (AXI4-Lite top) + {shown(cb.axil_regs, tmp, out)}"
             )
+        if cb.axis_top is not None:
+            print(
+                f"{shown(cb.axis_top, tmp, out)} (AXI4-Stream top, latency {cb.axis_latency} clk)"
+                f" + {shown(cb.axis_core, tmp, out)}"
+            )
     print(
         f"{out}/octofuzz_regs.h, regmap.md, manifest.json "
         f"({len(build.files)} files)"
