@@ -34,6 +34,7 @@ __all__ = [
     "write_bytes_atomic",
     "atomic_path",
     "atomic_folder",
+    "check_folder_replaceable",
     "FOLDER_MARKER",
 ]
 
@@ -152,6 +153,13 @@ def _locked(lock: Path) -> Iterator[None]:
             yield
         finally:
             fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+def check_folder_replaceable(path: str | Path, *, field: str, owned: tuple[str, ...] = ()) -> None:
+    """Refuse now (before a long run) what :func:`atomic_folder` would refuse at its end."""
+    given = Path(path)
+    target = Path(os.path.realpath(given)) if given.is_symlink() else Path(os.path.abspath(given))
+    _check_replaceable(target, field, owned)
 
 
 def _check_replaceable(target: Path, field: str, owned: tuple[str, ...]) -> None:

@@ -60,6 +60,7 @@ __all__ = [
     "minimal_candidates",
     "size_order",
     "combination_count",
+    "check_resumable",
     "config_toml",
     "write_config",
     "format_table",
@@ -592,9 +593,16 @@ def _append(path: Path, columns: list[str], row: dict) -> None:
         fh.flush()
 
 
-def _prepare_csv(path: Path, columns: list[str]) -> None:
-    """Keep an existing CSV only if it has this sweep's columns (else start it over); cut a
-    last line an interrupted write left without its newline (it is measured again)."""
+def check_resumable(csv_path, param_names, spec: FisSpec) -> None:
+    """Refuse (UserError naming the file) a sweep CSV that cannot be resumed, before a run."""
+    _prepare_csv(Path(csv_path), _columns(list(param_names), list(spec.output_names)), dry=True)
+    read_rows(csv_path, param_names, spec)
+
+
+def _prepare_csv(path: Path, columns: list[str], *, dry: bool = False) -> None:
+    """Resume an existing CSV only if it has this sweep's columns (else refuse: it is another
+    sweep's record); cut a last line an interrupted write left without its newline (that row
+    is measured again)."""
     if not path.exists():
         return
     if not path.is_file():
@@ -609,8 +617,11 @@ def _prepare_csv(path: Path, columns: list[str]) -> None:
     except csv.Error as exc:
         raise UserError(f"{path}: not a sweep CSV ({exc}); remove it or run with --fresh") from None
     if header != columns:
-        path.unlink()
-    elif data and not data.endswith(b"\n"):
+        raise UserError(
+            f"{path}: holds another sweep's columns ({', '.join((header or [])[:4])}...); "
+            "run with --fresh to replace it, or give another --out"
+        )
+    if data and not data.endswith(b"\n") and not dry:
         with path.open("r+b") as fh:
             fh.truncate(data.rfind(b"\n") + 1)
 

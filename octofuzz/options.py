@@ -127,12 +127,12 @@ def size_wxh(*, lo: int = 16, hi: int = 16384, bytes_per_pixel: float, what: str
         if len(parts) != 2 or not all(_INT.match(p.strip()) for p in parts):
             raise _Fail(f"{text!r}: expected WIDTHxHEIGHT, e.g. 640x360")
         w, h = (int(p) for p in parts)
-        if not (lo <= w <= hi and lo <= h <= hi):
-            raise _Fail(f"{text}: width and height must be in [{lo}, {hi}] pixels")
-        try:
+        try:  # the memory first: it is the reason a user can act on for a huge size
             require_memory(text, w * h * bytes_per_pixel, f"{w * h:,} pixels per {what}")
         except UserError as exc:  # the type reports it as its reason
             raise _Fail(str(exc)) from None
+        if not (lo <= w <= hi and lo <= h <= hi):
+            raise _Fail(f"{text}: width and height must be in [{lo}, {hi}] pixels")
         return w, h
 
     return _named(parse, "size")

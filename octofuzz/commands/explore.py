@@ -191,6 +191,7 @@ def run(args) -> int:
         if budget is None:
             setup_extra = "rtl " + source_digest()
     screen = args.screen if (budget is not None and args.screen) else None
+    ex.check_resumable(csv_path, names, spec)
     print(
         f"explore: spec {spec.name!r}, base {base_arg}, {len(assignments)} configs "
         f"({' x '.join(f'{a.name}[{len(a.values)}]' for a in axes)}), grid {args.grid}"

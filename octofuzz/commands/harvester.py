@@ -46,6 +46,11 @@ def _paper_check(spec) -> str:
 
 
 def run(args) -> int:
+    if args.plot is not None:
+        from golden.atomic_write import check_folder_replaceable
+        from golden.harvester_plots import TURNS_PNG
+
+        check_folder_replaceable(args.plot, field="--plot", owned=(TURNS_PNG,))
     spec = load_harvester_spec(args.spec)
     spec = with_overrides(spec, turns=args.turns, field_uT=args.field_uT)
     report = evaluate(spec)

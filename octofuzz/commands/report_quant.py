@@ -65,7 +65,7 @@ def register(tree) -> None:
 
 
 def run(args) -> int:
-    from golden.atomic_write import atomic_folder
+    from golden.atomic_write import atomic_folder, check_folder_replaceable
     from golden.errors import UserError
     from golden.fixed import load_fixed_config
     from golden.hopfield_spec import load_hopfield_spec
@@ -74,6 +74,7 @@ def run(args) -> int:
     from golden.quant_report.hopfield_check import MAX_EXHAUSTIVE_NEURONS
     from golden.spec_loader import load_spec
 
+    check_folder_replaceable(args.out, field="--out", owned=("report.json",))
     spec = load_spec(args.spec)
     require_grid_memory("--grid", args.grid, len(spec.inputs), len(spec.outputs))
     configs = [(arg, load_fixed_config(arg, spec)) for arg in args.fixed]

@@ -55,7 +55,11 @@ def _config(args):
 
 
 def _run_sim(args) -> int:
+    from golden.atomic_write import check_folder_replaceable
     from sim.closed_loop import metrics
+
+    if args.out:
+        check_folder_replaceable(args.out, field="--out", owned=("metrics.json",))
     from sim.closed_loop_output import controller_run, format_metrics, json_metrics, write_run
 
     cfg = _config(args)
@@ -98,11 +102,12 @@ def _run_sim(args) -> int:
 
 
 def _run_report(args) -> int:
-    from golden.atomic_write import atomic_folder
+    from golden.atomic_write import atomic_folder, check_folder_replaceable
     from sim.closed_loop_report import build_report
 
-    cfg = _config(args)
     out = Path(args.out)
+    check_folder_replaceable(out, field="--out", owned=("summary.json",))
+    cfg = _config(args)
     with atomic_folder(out, field="--out", owned=("summary.json",)) as tmp:
         text, results = build_report(cfg, tmp, include_rtl=not args.no_rtl, seed=args.seed)
     text = text.replace(str(tmp), str(out))
