@@ -102,6 +102,7 @@ def test_cli_json_has_the_three_keys(capsys, tmp_path):
     obj = json.loads(capsys.readouterr().out)
     assert set(obj) == {"settling_s", "overshoot_deg", "peak_drpm"}
     assert {p.name for p in (tmp_path / "o").iterdir()} == {
+        ".octofuzz-output",  # golden.atomic_write.FOLDER_MARKER: the folder is one whole run
         "timeseries.csv",
         "plot.png",
         "metrics.json",

@@ -188,7 +188,7 @@ def test_cli_report_user_errors(tmp_path, capsys):
         )
         == 2
     )
-    assert "--grid 1: need at least 2 points" in capsys.readouterr().err
+    assert "--grid: 1: grid must be in [2, 100000]" in capsys.readouterr().err
     assert not list(tmp_path.iterdir())  # nothing written before validation
 
 
