@@ -15,6 +15,7 @@ import numpy as np
 
 from golden.errors import UserError
 from golden.fixed.evaluate import evaluate_fixed, model_for
+from golden.memory import require_grid_memory
 from golden.reference import infer
 from golden.spec import FisSpec
 
@@ -101,6 +102,7 @@ def quant_errors(
         points_per_input = 601 if n <= 2 else max(2, int(601 ** (2 / n)))
     if points_per_input < 2:
         raise UserError(f"--grid: need at least 2 points per input, got {points_per_input}")
+    require_grid_memory("--grid", points_per_input, len(spec.inputs), len(spec.outputs))
     model = model_for(spec, config)
     point = default_point(spec) if point is None else dict(point)
     for name in point:

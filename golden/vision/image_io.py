@@ -4,12 +4,15 @@
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import struct
+import warnings
 from pathlib import Path
 
 import cv2
 import numpy as np
+from PIL import Image
 
 from golden.atomic_write import write_bytes_atomic
 from golden.errors import UserError
@@ -35,7 +38,7 @@ def read_bgr(path: str | Path) -> np.ndarray:
         raise UserError(f"{p}: cannot read: {exc.strerror or exc}") from None
     if data.size == 0:
         raise UserError(f"{p}: empty file, not an image")
-    _check_png_size(p, data)
+    _check_claimed_size(p, data)
     try:
         with _quiet_stderr():
             image = cv2.imdecode(data, cv2.IMREAD_COLOR)
@@ -51,12 +54,22 @@ def read_bgr(path: str | Path) -> np.ndarray:
     return image
 
 
-def _check_png_size(p: Path, data: np.ndarray) -> None:
-    """A PNG header's size, refused before decoding if the image would not fit in memory."""
-    head = data[:24].tobytes()
-    if len(head) == 24 and head[:8] == b"\x89PNG\r\n\x1a\n" and head[12:16] == b"IHDR":
-        w, h = struct.unpack(">II", head[16:24])
-        require_memory(f"{p}", float(w) * h * BYTES_PER_PIXEL, f"a {w}x{h} image")
+def _check_claimed_size(p: Path, data: np.ndarray) -> None:
+    """The size the header claims, refused before decoding if the image would not fit in
+    memory. Pillow reads only the header here (``Image.open`` is lazy; OpenCV has no
+    header-only reader), for every format it knows; others are left to OpenCV."""
+    try:
+        with warnings.catch_warnings():  # the memory check below is the one that decides
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            with Image.open(io.BytesIO(data.tobytes())) as im:
+                w, h = im.size
+    except Image.DecompressionBombError:
+        raise UserError(
+            f"{p}: image header claims more than {2 * (Image.MAX_IMAGE_PIXELS or 0):,} pixels"
+        ) from None
+    except (OSError, ValueError, SyntaxError, struct.error):
+        return  # not a format Pillow reads (or a broken header): OpenCV decides
+    require_memory(f"{p}", float(w) * h * BYTES_PER_PIXEL, f"a {w}x{h} image")
 
 
 @contextlib.contextmanager

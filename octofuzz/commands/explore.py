@@ -11,6 +11,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from golden.names import clean_identifier
 from octofuzz.options import integer, output_dir, output_file
 
 __all__ = ["register", "run", "ProgressBar", "DEFAULT_BUDGET_SPACE"]
@@ -359,4 +360,4 @@ def _budget(args, spec, base, base_arg, rows, names, budget, estimate, out) -> i
 
 
 def _slug(text: str) -> str:
-    return "".join(ch if ch.isalnum() else ("pct" if ch == "%" else "_") for ch in text)
+    return clean_identifier(text.replace("%", "pct"), digit_first=True)
