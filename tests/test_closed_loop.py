@@ -229,6 +229,7 @@ def test_cli_json_keys_and_out_files(capsys, tmp_path):
     from golden.atomic_write import FOLDER_MARKER  # marks a folder a later run may replace
 
     assert {p.name for p in (tmp_path / "o").iterdir()} == {
+        ".octofuzz-output",  # golden.atomic_write.FOLDER_MARKER: the folder is one whole run
         "timeseries.csv",
         "plot.png",
         "metrics.json",
