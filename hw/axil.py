@@ -1,228 +1,197 @@
 # SPDX-License-Identifier: MIT
-"""AXI4-Lite register block around a fuzzy core, driven by a :class:`hw.regmap.RegisterMap`.
+"""AXI4-Lite bus tops of stream cores: :class:`hw.axil_regfile.AxiLiteRegisterFile` + a core.
 
-:class:`AxiLiteFuzzy` is an Amaranth component (emitted as ``<core>_axil_regs.sv``) with the
-AXI4-Lite slave channels as flat ``s_axi_*`` ports (32-bit data, 12-bit byte address), ``irq``
-and Amaranth's ``clk``/``rst``. :func:`render_sv_top` writes the thin SystemVerilog top
-``<core>_axil.sv`` that Vivado sees: ``aclk``/``aresetn`` (active low, registered into the
-synchronous active-high reset), Xilinx interface attributes so that the block design infers
-the ``S_AXI`` bus, clock, reset and interrupt, and one instance of the register block.
+:class:`AxiLiteStreamTop` runs one input at a time through any valid/ready core;
+:class:`AxiLiteFuzzy` binds it to a fuzzy core (emitted as ``<core>_axil_regs.sv``),
+:class:`hw.hopfield_axil.AxiLiteHopfield` to the Hopfield core. A bus top has the ports of
+:class:`hw.axil_regfile.AxiLiteSignature`: ``aclk``, ``aresetn`` (active low, synchronous),
+the flat ``s_axi_*`` slave channels (32-bit data, 12-bit byte address) and ``irq``. The bus
+protocol, the word-address decode, the reset behaviour and the access types are those of the
+register file; this module only connects the core to the register file's field ports:
 
-Protocol: a write is accepted when AWVALID and WVALID are both high (AWREADY = WREADY, one
-cycle), answered with BRESP = OKAY; a read is accepted when no read response is pending and
-answered the next cycle with RRESP = OKAY. Unmapped or unaligned addresses read 0 and ignore
-writes. WSTRB selects the bytes of rw fields.
+- ``IN_*`` (rw) drive the core's input words;
+- an accepted START (CTRL.START pulse while not BUSY) offers one input to the core and clears
+  DONE; BUSY is high from then until the result is captured;
+- the clock edge of the core's output handshake (its ready is held high) captures the
+  outputs into ``OUT_*`` (sign- or zero-extended) and the flags, and sets the STATUS.DONE
+  event in the same edge (a software clear in that clock loses: DONE is never lost);
+- ``irq`` = DONE and CTRL.IRQ_EN (the register file's interrupt).
+
+START-to-DONE: see docs/hardware.md (measured in the cosimulation trace).
 """
 
 from __future__ import annotations
 
-from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value
+from amaranth.hdl import Module, ResetInserter, Signal, Value
 from amaranth.lib import wiring
-from amaranth.lib.wiring import In, Out
 
+from hw.axil_regfile import (
+    BUS_WAIVERS,
+    AxiLiteRegisterFile,
+    AxiLiteSignature,
+    axi_sync_domain,
+    field_port,
+    forward_bus,
+)
 from hw.regmap import RegisterMap
 
-__all__ = ["ADDR_BITS", "axil_signature", "AxiLiteFuzzy", "render_sv_top"]
+__all__ = [
+    "ADDR_BITS",
+    "AxiLiteFuzzy",
+    "AxiLiteStreamTop",
+    "STREAM_TOP_WAIVERS",
+    "axil_top_groups",
+    "render_axil_top",
+]
 
 ADDR_BITS = 12
 
-_AXI_PORTS = (
-    # name, direction seen from the slave, width
-    ("awaddr", "in", ADDR_BITS),
-    ("awvalid", "in", 1),
-    ("awready", "out", 1),
-    ("wdata", "in", 32),
-    ("wstrb", "in", 4),
-    ("wvalid", "in", 1),
-    ("wready", "out", 1),
-    ("bresp", "out", 2),
-    ("bvalid", "out", 1),
-    ("bready", "in", 1),
-    ("araddr", "in", ADDR_BITS),
-    ("arvalid", "in", 1),
-    ("arready", "out", 1),
-    ("rdata", "out", 32),
-    ("rresp", "out", 2),
-    ("rvalid", "out", 1),
-    ("rready", "in", 1),
+#: Verilator waivers of a bus module around a core with :mod:`amaranth.lib.stream` ports.
+STREAM_TOP_WAIVERS = (
+    *BUS_WAIVERS,
+    (
+        "UNUSEDSIGNAL",
+        "*core.o__payload*",
+        "the flattened core's output port wire: Yosys keeps it under the port's name while "
+        "the capture registers read the same bits through other aliases (flatten artifact; "
+        "every payload field is read)",
+    ),
 )
 
 
-def axil_signature() -> wiring.Signature:
-    members = {}
-    for name, direction, width in _AXI_PORTS:
-        members[f"s_axi_{name}"] = In(width) if direction == "in" else Out(width)
-    members["irq"] = Out(1)
-    return wiring.Signature(members)
+class AxiLiteStreamTop(wiring.Component):
+    """AXI4-Lite bus top of a one-at-a-time stream core (module docstring).
 
+    Parameters
+    ----------
+    core : wiring.Component
+        The core, elaborated as submodule ``core`` and reset by ``aresetn``.
+    regmap : RegisterMap
+        Must hold CTRL.START (w1s), STATUS.BUSY (ro) and STATUS.DONE (w1c with hw_clear).
+    handshake : tuple
+        ``(in_valid, in_ready, out_valid, out_ready)`` signals of ``core``.
+    inputs : list of (register name, core signal)
+        rw registers whose (first) field drives a core input word.
+    results : list of (register name, field name, core signal)
+        ro fields that capture a core output at the output handshake (a signed core signal
+        is sign-extended to the field width).
+    plant : frozenset[str]
+        Test hook handed to the register file (:data:`hw.axil_regfile.PLANTS`).
+    """
 
-class AxiLiteFuzzy(wiring.Component):
-    """AXI4-Lite slave exposing ``core`` (a fuzzy stream core) through ``regmap``."""
-
-    def __init__(self, *, core, regmap: RegisterMap):
+    def __init__(self, *, core, regmap: RegisterMap, handshake, inputs, results, plant=frozenset()):
         self.core = core
         self.regmap = regmap
-        super().__init__(axil_signature())
+        self.regfile = AxiLiteRegisterFile(regmap=regmap, plant=plant)
+        self._handshake = handshake
+        self._inputs = list(inputs)
+        self._results = list(results)
+        super().__init__(AxiLiteSignature(addr_bits=regmap.addr_bits))
+
+    def _port(self, reg_name: str, field_name: str | None = None, suffix: str = ""):
+        """The register file's port of a field (the first field when ``field_name`` is None)."""
+        reg = self.regmap.by_name(reg_name)
+        fields = [f for f in reg.fields if field_name in (None, f.name)]
+        return getattr(self.regfile, field_port(reg, fields[0]) + suffix)
 
     def elaborate(self, platform):
         m = Module()
-        core, rmap = self.core, self.regmap
-        self._scratch = Signal(32, name="scratch")
-        c = core.constants
-        m.submodules.core = core
+        core, regs = self.core, self.regfile
+        in_valid, in_ready, out_valid, out_ready = self._handshake
+        axi_sync_domain(m, self.aclk)
+        m.submodules.regs = regs
+        forward_bus(m, self, regs)
+        m.submodules.core = ResetInserter({"sync": ~self.aresetn})(core)
+        for reg_name, signal in self._inputs:
+            m.d.comb += signal.eq(self._port(reg_name))
 
-        # ---- storage
-        inputs = {}
-        for name, fmt in zip(c.input_names, c.input_formats, strict=True):
-            inputs[name] = Signal(fmt.width, name=f"in_{name}")
-        outputs = {}
-        for name, fmt in zip(c.output_names, c.output_formats, strict=True):
-            outputs[name] = Signal(fmt.width, name=f"out_{name}")
-        flags = Signal(len(c.input_names) + 1)
-        irq_en = Signal()
-        done = Signal()
-        busy = Signal()
+        glue = Module()  # reset by aresetn like the core
         pending = Signal()
-
-        # ---- core handshake: one inference per START
-        m.d.comb += core.s_valid.eq(pending)
-        for name in c.input_names:
-            m.d.comb += getattr(core, f"s_{name}").eq(inputs[name])
-        m.d.comb += core.m_ready.eq(1)
-        with m.If(core.s_valid & core.s_ready):
-            m.d.sync += pending.eq(0)
-        with m.If(core.m_valid):
-            for name in c.output_names:
-                m.d.sync += outputs[name].eq(getattr(core, f"m_{name}"))
-            m.d.sync += flags.eq(
-                Cat(
-                    *[getattr(core, f"m_{n}_saturated") for n in c.input_names],
-                    core.m_no_rule_fired,
-                )
-            )
-            m.d.sync += [done.eq(1), busy.eq(0)]
-        m.d.comb += self.irq.eq(done & irq_en)
-
-        def read_value(reg):
-            if reg.value is not None:
-                return Const(reg.value, 32)
-            if reg.name == "CTRL":
-                return Cat(Const(0, 1), irq_en)
-            if reg.name == "STATUS":
-                return Cat(busy, done)
-            if reg.name == "FLAGS":
-                return flags
-            if reg.name == "SCRATCH":
-                return self._scratch
-            if reg.name.startswith("IN_"):
-                return inputs[reg.signal.removeprefix("s_")]
-            if reg.name.startswith("OUT_"):
-                name = reg.signal.removeprefix("m_")
-                idx = c.output_names.index(name)
-                sig = outputs[name]
-                return sig.as_signed() if c.output_formats[idx].signed else sig
-            raise ValueError(f"no read value for {reg.name}")
-
-        # ---- write channel
-        wr = Signal()
-        m.d.comb += wr.eq(self.s_axi_awvalid & self.s_axi_wvalid & ~self.s_axi_bvalid)
-        m.d.comb += [
-            self.s_axi_awready.eq(wr),
-            self.s_axi_wready.eq(wr),
-            self.s_axi_bresp.eq(0),
-            self.s_axi_rresp.eq(0),
-        ]
-        with m.If(self.s_axi_bvalid & self.s_axi_bready):
-            m.d.sync += self.s_axi_bvalid.eq(0)
-        data, strb = self.s_axi_wdata, self.s_axi_wstrb
-
-        def byte_merge(old, width):
-            bits = []
-            for b in range((width + 7) // 8):
-                hi = min(8 * b + 8, width)
-                bits.append(Mux(strb[b], data[8 * b : hi], old[8 * b : hi]))
-            return Cat(*bits)
-
+        busy = Signal()
         start = Signal()
-        scratch = self._scratch
-        with m.If(wr):
-            m.d.sync += self.s_axi_bvalid.eq(1)
-            for reg in rmap.registers:
-                with m.If(self.s_axi_awaddr == reg.offset):
-                    if reg.name == "CTRL":
-                        m.d.comb += start.eq(strb[0] & data[0])
-                        with m.If(strb[0]):
-                            m.d.sync += irq_en.eq(data[1])
-                    elif reg.name == "STATUS":
-                        with m.If(strb[0] & data[1]):
-                            m.d.sync += done.eq(0)
-                    elif reg.name == "SCRATCH":
-                        m.d.sync += scratch.eq(byte_merge(scratch, 32))
-                    elif reg.name.startswith("IN_"):
-                        sig = inputs[reg.signal.removeprefix("s_")]
-                        m.d.sync += sig.eq(byte_merge(sig, len(sig)))
-        with m.If(start & ~busy):
-            m.d.sync += [pending.eq(1), busy.eq(1), done.eq(0)]
-
-        # ---- read channel: the read data is an OR of address-selected words (no priority
-        # case statement, which Verilator -Wall reports as overlapping)
-        m.d.comb += self.s_axi_arready.eq(~self.s_axi_rvalid)
-        with m.If(self.s_axi_rvalid & self.s_axi_rready):
-            m.d.sync += self.s_axi_rvalid.eq(0)
-        words = []
-        for reg in rmap.registers:
-            value = Value.cast(read_value(reg))
-            if value.shape().signed:
-                value = value.as_signed()
-            word = Signal(32, name=f"rd_{reg.name.lower()}")
-            m.d.comb += word.eq(value)
-            hit = self.s_axi_araddr == reg.offset
-            words.append(Mux(hit, word, 0))
-        rdata = words[0]
-        for wv in words[1:]:
-            rdata = rdata | wv
-        with m.If(self.s_axi_arvalid & ~self.s_axi_rvalid):
-            m.d.sync += [self.s_axi_rvalid.eq(1), self.s_axi_rdata.eq(rdata)]
+        result = Signal()
+        glue.d.comb += [
+            start.eq(self._port("CTRL", "START") & ~busy),
+            in_valid.eq(pending),
+            out_ready.eq(1),
+            result.eq(out_valid),
+            self._port("STATUS", "BUSY").eq(busy),
+            self._port("STATUS", "DONE", "_set").eq(result),
+            self._port("STATUS", "DONE", "_clr").eq(start),
+        ]
+        with glue.If(start):
+            glue.d.sync += [pending.eq(1), busy.eq(1)]
+        with glue.If(in_valid & in_ready):
+            glue.d.sync += pending.eq(0)
+        with glue.If(result):
+            glue.d.sync += busy.eq(0)
+        for k, (reg_name, field_name, signal) in enumerate(self._results):
+            value = Value.cast(signal)
+            held = Signal(value.shape(), name=f"held_{k}_{reg_name.lower()}")
+            with glue.If(result):
+                glue.d.sync += held.eq(value)
+            glue.d.comb += self._port(reg_name, field_name).eq(held)
+        m.submodules.glue = ResetInserter({"sync": ~self.aresetn})(glue)
         return m
 
 
-def render_sv_top(*, top: str, inner: str) -> str:
-    """The thin SystemVerilog top ``top`` around the emitted register block ``inner``."""
-    lines = [
-        "// SPDX-License-Identifier: MIT",
-        f"// {top}: AXI4-Lite top for Vivado (module reference / block design with the PS7 GP",
-        f"// port). Generated by octofuzz hw.axil; do not edit. Instantiates {inner} (emitted",
-        "// from Amaranth). aresetn is active low and synchronous to aclk (proc_sys_reset).",
-        "`default_nettype none",
-        f"module {top} (",
-        '  (* X_INTERFACE_INFO = "xilinx.com:signal:clock:1.0 aclk CLK" *)',
-        '  (* X_INTERFACE_PARAMETER = "ASSOCIATED_BUSIF S_AXI, ASSOCIATED_RESET aresetn" *)',
-        "  input  wire        aclk,",
-        '  (* X_INTERFACE_INFO = "xilinx.com:signal:reset:1.0 aresetn RST" *)',
-        '  (* X_INTERFACE_PARAMETER = "POLARITY ACTIVE_LOW" *)',
-        "  input  wire        aresetn,",
-    ]
-    for name, direction, width in _AXI_PORTS:
-        kind = "input " if direction == "in" else "output"
-        rng = f"[{width - 1}:0]" if width > 1 else "     "
-        lines.append(
-            f'  (* X_INTERFACE_INFO = "xilinx.com:interface:aximm:1.0 S_AXI {name.upper()}" *)'
+class AxiLiteFuzzy(AxiLiteStreamTop):
+    """Fuzzy core behind the register file of :func:`hw.regmap.fuzzy_register_map`.
+
+    ``core``: any component with the fuzzy stream ports ``s_valid``/``s_ready``/``s_<input>``,
+    ``m_valid``/``m_ready``/``m_<output>``/``m_<input>_saturated``/``m_no_rule_fired`` and
+    ``constants`` (:class:`golden.fixed.FixedConstants`); ``plant`` as the register file's.
+    """
+
+    def __init__(self, *, core, regmap: RegisterMap, plant: frozenset[str] = frozenset()):
+        c = core.constants
+        by_signal = {r.signal: r for r in regmap.registers if r.signal}
+        inputs = [(by_signal[f"s_{n}"].name, getattr(core, f"s_{n}")) for n in c.input_names]
+        results = []
+        for name, fmt in zip(c.output_names, c.output_formats, strict=True):
+            port = getattr(core, f"m_{name}")
+            results.append(
+                (by_signal[f"m_{name}"].name, None, port.as_signed() if fmt.signed else port)
+            )
+        flags = regmap.by_name("FLAGS").fields
+        sources = [getattr(core, f"m_{n}_saturated") for n in c.input_names]
+        sources.append(core.m_no_rule_fired)
+        results += [("FLAGS", f.name, v) for f, v in zip(flags, sources, strict=True)]
+        super().__init__(
+            core=core,
+            regmap=regmap,
+            handshake=(core.s_valid, core.s_ready, core.m_valid, core.m_ready),
+            inputs=inputs,
+            results=results,
+            plant=plant,
         )
-        lines.append(f"  {kind} wire {rng:7s} s_axi_{name},")
-    lines += [
-        '  (* X_INTERFACE_INFO = "xilinx.com:signal:interrupt:1.0 irq INTERRUPT" *)',
-        '  (* X_INTERFACE_PARAMETER = "SENSITIVITY LEVEL_HIGH" *)',
-        "  output wire        irq",
-        ");",
-        "  // active-high synchronous reset for the Amaranth netlist, registered once",
-        "  logic rst_q;",
-        "  always_ff @(posedge aclk) rst_q <= ~aresetn;",
-        "",
-        f"  {inner} u_regs (",
-        "    .clk(aclk),",
-        "    .rst(rst_q),",
+
+
+def axil_top_groups(*, addr_bits: int = ADDR_BITS, extra=()) -> list:
+    """Interface groups of an AXI4-Lite bus top (:func:`hw.verilog_top.render_verilog_top`):
+    ``aclk`` (ASSOCIATED_BUSIF S_AXI, ASSOCIATED_RESET aresetn), ``aresetn`` (active low),
+    ``S_AXI``, ``irq`` (level high), then ``extra`` groups."""
+    from hw.verilog_top import Clock, Interrupt, Pin, Reset, axil_slave
+
+    return [
+        Clock(Pin("aclk", "input"), busifs=("S_AXI",), reset="aresetn"),
+        Reset(Pin("aresetn", "input"), active_low=True),
+        axil_slave(addr_width=addr_bits),
+        Interrupt(Pin("irq", "output"), sensitivity="LEVEL_HIGH"),
+        *extra,
     ]
-    for name, _direction, _width in _AXI_PORTS:
-        lines.append(f"    .s_axi_{name}(s_axi_{name}),")
-    lines += ["    .irq(irq)", "  );", "endmodule", "`default_nettype wire", ""]
-    return "\n".join(lines)
+
+
+def render_axil_top(*, top: str, inner: str, addr_bits: int = ADDR_BITS, extra=()) -> str:
+    """The Verilog-2001 Vivado top ``top`` around the emitted bus module ``inner``."""
+    from hw.verilog_top import render_verilog_top
+
+    return render_verilog_top(
+        top=top,
+        inner=inner,
+        groups=axil_top_groups(addr_bits=addr_bits, extra=extra),
+        description=(
+            "AXI4-Lite slave for the PS7 GP port (block design / module reference); aresetn is\n"
+            "active low and synchronous to aclk (proc_sys_reset), taken by the inner module."
+        ),
+    )

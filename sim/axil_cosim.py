@@ -2,7 +2,7 @@
 """Cosimulation of the AXI4-Lite top of a fuzzy core (what the Zynq PS sees).
 
 :func:`run_axil_cosim` emits the RTL exactly as ``octofuzz rtl`` does (:func:`hw.build.build_rtl`:
-the SystemVerilog top ``<core>_axil.sv`` and the Amaranth register block it instantiates),
+the Verilog-2001 top ``<core>_axil.v`` and the Amaranth bus module it instantiates),
 writes the bench configuration (register offsets from the generated register map, expected
 outputs and flags from golden/, the expected MAGIC/ID/INFO words) and runs
 :mod:`sim.tb_axil_fuzzy` with cocotbext-axi's ``AxiLiteMaster``.
@@ -59,7 +59,6 @@ def write_axil_tb_config(
         )
     arch = 1 if c.architecture == "wavg" else 0
     info = len(c.input_names) | (len(c.output_names) << 8) | (arch << 16)
-    info |= min(core.latency, 255) << 24
     cfg = {
         "regs": {r.name: r.offset for r in regmap.registers},
         "magic": MAGIC,
@@ -98,6 +97,7 @@ def run_axil_cosim(
         spec_sha256=spec.source_sha256,
         config_sha256=config.source_sha256,
         latency=core.latency,
+        ii=core.ii,
     )
     cfg = write_axil_tb_config(
         spec, Path(config_path), constants, core, regmap, x_raw, work_dir / "axil.json"

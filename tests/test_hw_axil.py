@@ -4,7 +4,7 @@
 import re
 
 import numpy as np
-from amaranth.sim import Simulator
+from axil_sim import edge, read, reset, simulate, write
 from hw_fixtures import constants_for, write_tiny
 
 from golden.fixed import FixedModel
@@ -20,41 +20,8 @@ def make_map(c, core):
         spec_sha256="ab" * 32,
         config_sha256="cd" * 32,
         latency=core.latency,
+        ii=core.ii,
     )
-
-
-async def axi_write(ctx, dut, addr, data, strb=0xF):
-    ctx.set(dut.s_axi_awaddr, addr)
-    ctx.set(dut.s_axi_awvalid, 1)
-    ctx.set(dut.s_axi_wdata, data & 0xFFFFFFFF)
-    ctx.set(dut.s_axi_wstrb, strb)
-    ctx.set(dut.s_axi_wvalid, 1)
-    ctx.set(dut.s_axi_bready, 1)
-    while not ctx.get(dut.s_axi_awready):
-        await ctx.tick()
-    await ctx.tick()
-    ctx.set(dut.s_axi_awvalid, 0)
-    ctx.set(dut.s_axi_wvalid, 0)
-    while not ctx.get(dut.s_axi_bvalid):
-        await ctx.tick()
-    assert ctx.get(dut.s_axi_bresp) == 0
-    await ctx.tick()
-
-
-async def axi_read(ctx, dut, addr):
-    ctx.set(dut.s_axi_araddr, addr)
-    ctx.set(dut.s_axi_arvalid, 1)
-    ctx.set(dut.s_axi_rready, 1)
-    while not ctx.get(dut.s_axi_arready):
-        await ctx.tick()
-    await ctx.tick()
-    ctx.set(dut.s_axi_arvalid, 0)
-    while not ctx.get(dut.s_axi_rvalid):
-        await ctx.tick()
-    value = ctx.get(dut.s_axi_rdata)
-    assert ctx.get(dut.s_axi_rresp) == 0
-    await ctx.tick()
-    return value
 
 
 def test_axil_inference_matches_golden(tmp_path):
@@ -67,7 +34,16 @@ def test_axil_inference_matches_golden(tmp_path):
     want = FixedModel(c).infer_raw(np.array(xs))
     seen = {}
 
+    async def axi_read(ctx, dut, addr):
+        value, resp = await read(ctx, dut, addr)
+        assert resp == 0
+        return value
+
+    async def axi_write(ctx, dut, addr, data, strb=0xF):
+        assert await write(ctx, dut, addr, data, strb) == 0
+
     async def bench(ctx):
+        await reset(ctx, dut)
         seen["magic"] = await axi_read(ctx, dut, off["MAGIC"])
         seen["id"] = await axi_read(ctx, dut, off["ID"])
         await axi_write(ctx, dut, off["SCRATCH"], 0x12345678)
@@ -83,7 +59,7 @@ def test_axil_inference_matches_golden(tmp_path):
             for _ in range(200):
                 if ctx.get(dut.irq):
                     break
-                await ctx.tick()
+                await edge(ctx, dut)
             status = await axi_read(ctx, dut, off["STATUS"])
             out = await axi_read(ctx, dut, off["OUT_Y"])
             flags = await axi_read(ctx, dut, off["FLAGS"])
@@ -92,10 +68,7 @@ def test_axil_inference_matches_golden(tmp_path):
             results.append((status, out, flags, cleared, ctx.get(dut.irq)))
         seen["results"] = results
 
-    sim = Simulator(dut)
-    sim.add_clock(1e-8)
-    sim.add_testbench(bench)
-    sim.run()
+    simulate(dut, bench)
     assert seen["magic"] == MAGIC == 0x4F465A31
     assert seen["id"] == config_id("ab" * 32, "cd" * 32)
     assert seen["scratch"] == 0xAB345678
@@ -130,11 +103,11 @@ def test_header_and_markdown_agree(tmp_path):
         (name, off) for off, name in re.findall(r"\| 0x([0-9A-F]+) \| `(\w+)` \|", table)
     )
     assert offsets_h == {k: v for k, v in offsets_md.items()}
-    assert offsets_h["MAGIC"] == "000" and offsets_h["IN_A"] == "020"
-    assert offsets_h["OUT_Y"] == "040"
+    assert offsets_h["MAGIC"] == "000" and offsets_h["IN_A"] == "040"
+    assert offsets_h["OUT_Y"] == "060"
     assert "#define OFZ_TINY_CTRL_START_MASK 0x00000001u" in header
     assert "#define OFZ_TINY_FLAGS_NO_RULE_FIRED_MASK 0x00000004u" in header
-    info = len(c.input_names) | len(c.output_names) << 8 | 0 << 16 | min(core.latency, 255) << 24
+    info = 2 | 1 << 8 | 0 << 16  # two inputs, one output, centroid
     assert f"#define OFZ_TINY_INFO_VALUE 0x{info:08X}u" in header
 
 
