@@ -12,7 +12,7 @@ FIXED    ?= golden/configs/paper-q.toml golden/configs/paper-q-wavg.toml
 HOPFIELD ?= hopfield-paper
 CORES    := --spec $(SPEC) $(addprefix --fixed ,$(FIXED)) $(addprefix --hopfield ,$(HOPFIELD))
 
-.PHONY: all venv test lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive clean
+.PHONY: all venv test formal lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive clean
 
 all: test
 
@@ -27,6 +27,10 @@ venv: $(STAMP)
 ## make test: unit tests, golden-vs-float checks, RTL-vs-golden cosimulation (Verilator)
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 --dist loadgroup
+
+## make formal: only the SymbiYosys tasks of make test (docs/formal.md)
+formal: $(STAMP)
+	$(BIN)/python -m pytest tests/test_formal.py tests/test_formal_axil.py tests/test_formal_axis.py -n 2 --dist load
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

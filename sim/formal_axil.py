@@ -1,70 +1,64 @@
 # SPDX-License-Identifier: MIT
-"""Formal harness of the AXI4-Lite register file: the bus logic with the datapath cut.
+"""Formal harnesses of the AXI4-Lite bus logic: the register file, and a bus top with its
+core cut away.
 
-The fuzzy core behind the register file is replaced by :class:`CoreStub`, whose outputs are
-free inputs of the formal top (``f_core_*``): the solver picks ``s_ready``, ``m_valid`` and
-every result bit in every clock, under ``stream_core_stub``'s assumptions (a result only
-while an input is in flight). :class:`FormalTop` wires the design under test to the
-property modules of ``sim/properties/`` (SystemVerilog, read by ``read_verilog -formal
--sv``): AXI4-Lite slave protocol (``axil_slave.sv``, after ZipCPU's faxil_slave), register
-model (``axil_regs.sv``), stream handshake (``stream.sv``).
+:class:`FormalTop` puts the design under test (a module read from Amaranth's RTLIL) between
+free inputs and the property modules of ``sim/properties/`` (SystemVerilog, read by
+``read_verilog -formal -sv``): every input port of the design is an input of the formal top,
+which the solver may set to anything in every clock, within the assumptions.
 
-:func:`axil_tasks` returns the three tasks of one design: ``protocol`` (reset, handshakes,
-outstanding bound, no response without request), ``regs`` (register model and responses)
-and ``cover`` (the transactions a bus sees, so that none of the assumptions makes them
-impossible).
+- Register file (:class:`hw.axil_regfile.AxiLiteRegisterFile`): its hardware ports (``ro``
+  values, event ``_set`` / ``_clr``) are free; the AXI4-Lite slave rules
+  (``axil_slave.sv``, after ZipCPU's faxil_slave) and one model per field of the register
+  map, chosen by access type (``axil_regs.sv``), check it.
+- Bus top of a fuzzy core (:class:`hw.axil.AxiLiteFuzzy`): the core is replaced by
+  :class:`CoreStub`, whose outputs are free (``f_core_*``) under the assumptions of a legal
+  stream core (``stream.sv``); the datapath is gone, the glue (START, BUSY, result capture,
+  DONE) stays, and DONE is checked end to end.
+
+:func:`regfile_tasks` and :func:`top_tasks` give the :class:`sim.formal.FormalTask` of each.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
 from importlib import resources
-from typing import Callable
 
 from amaranth.back import rtlil
-from amaranth.hdl import ClockSignal, Const, Instance, Module, ResetSignal, Signal
+from amaranth.hdl import Cat, Const, Instance, Module, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
 from hw.fuzzy_common import stream_signature
+from hw.regmap import RegisterMap
 from sim.formal import FormalTask
 
 __all__ = [
     "CoreStub",
     "FormalDut",
     "FormalTop",
-    "AxilDesign",
-    "axil_tasks",
+    "flat_ports",
+    "formal_task",
     "property_sources",
+    "regfile_tasks",
+    "top_tasks",
 ]
 
-ADDR_BITS = 12
-
-# AXI4-Lite signals driven by the master (inputs of the slave) and by the slave
-_MASTER = {
-    "awaddr": ADDR_BITS,
-    "awvalid": 1,
-    "wdata": 32,
-    "wstrb": 4,
-    "wvalid": 1,
-    "bready": 1,
-    "araddr": ADDR_BITS,
-    "arvalid": 1,
-    "rready": 1,
-}
-_SLAVE = {"awready": 1, "wready": 1, "bresp": 2, "bvalid": 1, "arready": 1, "rdata": 32}
-_SLAVE |= {"rresp": 2, "rvalid": 1}
+_PROPERTY_FILES = ("axil_slave.sv", "axil_regs.sv", "stream.sv")
+_MASTER = ("awaddr", "awvalid", "wdata", "wstrb", "wvalid", "bready", "araddr", "arvalid")
+_MASTER += ("rready",)
+_SLAVE = ("awready", "wready", "bresp", "bvalid", "arready", "rdata", "rresp", "rvalid")
 
 
 def property_sources(*names: str) -> dict[str, str]:
-    """Texts of the property files ``sim/properties/<name>``."""
+    """Texts of the property files ``sim/properties/<name>`` (all of them by default)."""
     folder = resources.files("sim") / "properties"
-    return {name: (folder / name).read_text(encoding="utf-8") for name in names}
+    return {name: (folder / name).read_text(encoding="utf-8") for name in names or _PROPERTY_FILES}
 
 
 class CoreStub(wiring.Component):
-    """Stands where a fuzzy stream core of ``constants`` stands (same ports, same
-    ``latency`` / ``ii`` attributes); drives nothing itself."""
+    """Stands where a fuzzy stream core of ``constants`` stands (same ports, ``latency`` /
+    ``ii`` attributes); drives nothing itself: :class:`FormalDut` brings its ports out."""
 
     def __init__(self, constants, *, latency: int = 1, ii: int = 1):
         self.constants = constants
@@ -77,16 +71,15 @@ class CoreStub(wiring.Component):
 
 
 class FormalDut(wiring.Component):
-    """The bus component ``make_bus(stub)`` with the stub's ports brought out as
-    ``f_core_<port>`` (stub outputs become inputs here, stub inputs outputs)."""
+    """``make_bus(stub)`` with the stub's ports brought out as ``f_core_<port>`` (the
+    stub's outputs become inputs here, its inputs outputs)."""
 
     def __init__(self, *, stub: CoreStub, make_bus: Callable):
         self.stub = stub
-        self.bus = make_bus(self.stub)
+        self.bus = make_bus(stub)
         members = dict(self.bus.signature.members)
-        for name, member in self.stub.signature.members.items():
-            flow = In if member.flow == Out else Out
-            members[f"f_core_{name}"] = flow(member.shape)
+        for name, member in stub.signature.members.items():
+            members[f"f_core_{name}"] = (In if member.flow == Out else Out)(member.shape)
         super().__init__(wiring.Signature(members))
 
     def elaborate(self, platform):
@@ -101,305 +94,394 @@ class FormalDut(wiring.Component):
         return m
 
 
-@dataclass(frozen=True)
-class RegisterChecks:
-    """What the register model checks, taken from the register map."""
-
-    rw: tuple[tuple[str, int, int, int], ...]  # name, offset, rw mask, must-read-0 mask
-    const: tuple[tuple[str, int, int], ...]  # name, offset, value
-    results: tuple[tuple[str, int, str, int, bool], ...]  # name, offset, core port, width, signed
-    mapped: int  # one bit per word
-    status: int
-    ctrl: int
-    done_bit: int
-    start_bit: int
-    irq_en_bit: int
-
-
-def register_checks(rmap, constants) -> RegisterChecks:
-    """The register model of ``rmap`` (a :class:`hw.regmap.RegisterMap`)."""
-    c = constants
-    rw, const, results = [], [], []
-    mapped = 0
-    for reg in rmap.registers:
-        mapped |= 1 << (reg.offset >> 2)
-        if reg.value is not None:
-            const.append((reg.name, reg.offset, reg.value))
-            continue
-        rw_mask = sum(f.mask for f in reg.fields if f.access == "rw")
-        w1s_mask = sum(f.mask for f in reg.fields if f.access == "w1s")
-        if rw_mask:
-            zero = w1s_mask
-            if reg.signal is None:
-                zero |= 0xFFFFFFFF & ~sum(f.mask for f in reg.fields)
-            rw.append((reg.name, reg.offset, rw_mask, zero))
-        if reg.signal is not None and reg.signal.startswith("m_"):
-            name = reg.signal.removeprefix("m_")
-            fmt = c.output_formats[c.output_names.index(name)]
-            results.append((reg.name, reg.offset, reg.signal, fmt.width, fmt.signed))
-    status = rmap.by_name("STATUS")
-    ctrl = rmap.by_name("CTRL")
-
-    def bit(reg, field):
-        return next(f.lsb for f in reg.fields if f.name == field)
-
-    return RegisterChecks(
-        rw=tuple(rw),
-        const=tuple(const),
-        results=tuple(results),
-        mapped=mapped,
-        status=status.offset,
-        ctrl=ctrl.offset,
-        done_bit=bit(status, "DONE"),
-        start_bit=bit(ctrl, "START"),
-        irq_en_bit=bit(ctrl, "IRQ_EN"),
-    )
-
-
-@dataclass(frozen=True)
-class AxilDesign:
-    """A register-file design to verify.
-
-    ``dut`` is the :class:`FormalDut`; ``wrap`` (optional) names a Verilog top module (in
-    ``extra_sources``) that instantiates the DUT's module the way the shipped top does; its
-    ports are ``aclk``, ``aresetn``, ``s_axi_*`` and ``irq``. ``reset_comb``: BVALID/RVALID
-    are low in every reset cycle (not only the one after). ``unmapped_resp``: BRESP/RRESP of
-    an unmapped word (0 OKAY, 2 SLVERR)."""
-
-    dut: FormalDut
-    checks: RegisterChecks
-    dut_name: str = "dut"
-    wrap: str | None = None
-    extra_sources: tuple[tuple[str, str], ...] = ()
-    reset_comb: bool = False
-    unmapped_resp: int = 0
-    max_outstanding: int = 1
+def flat_ports(component: wiring.Component, *, sync: bool = False) -> dict[str, tuple]:
+    """``{name: (flow, shape)}`` of the ports of ``component`` as its RTLIL module names
+    them (signature paths joined with ``__``), plus Amaranth's ``clk`` / ``rst`` with
+    ``sync`` (a component clocked in a ``sync`` domain it does not define)."""
+    ports = {"clk": (In, 1), "rst": (In, 1)} if sync else {}
+    for path, member, _value in component.signature.flatten(component):
+        ports["__".join(map(str, path))] = (member.flow, member.shape)
+    return ports
 
 
 class FormalTop(wiring.Component):
-    """Free inputs (master side and core results) → DUT → property modules."""
+    """Free inputs → the module ``dut_name`` (``ports``: ``{name: (flow, shape)}``) →
+    ``attach(m, signals)``, which adds the property instances; ``signals`` maps every port
+    name of the design to its signal here."""
 
-    def __init__(self, design: AxilDesign, *, regs: bool):
-        self.design = design
-        self.regs = regs
-        members = {f"s_axi_{n}": In(w) for n, w in _MASTER.items()}
-        for name, member in design.dut.signature.members.items():
-            if name.startswith("f_core_") and member.flow == In:
-                members[name] = In(member.shape)
-        super().__init__(wiring.Signature(members))
+    def __init__(self, *, dut_name: str, ports: dict, attach: Callable):
+        self._dut_name = dut_name
+        self._ports = dict(ports)
+        self._attach = attach
+        inputs = {n: In(shape) for n, (flow, shape) in self._ports.items() if flow == In}
+        super().__init__(wiring.Signature(inputs))
 
     def elaborate(self, platform):
         m = Module()
-        d = self.design
-        aresetn = Signal()
-        m.d.comb += aresetn.eq(~ResetSignal())
-        slave = {n: Signal(w, name=f"s_axi_{n}") for n, w in _SLAVE.items()}
-        irq = Signal()
-        core_out = {}
-        for name, member in d.dut.signature.members.items():
-            if name.startswith("f_core_") and member.flow == Out:
-                core_out[name] = Signal(member.shape, name=name)
-        axi = {f"s_axi_{n}": getattr(self, f"s_axi_{n}") for n in _MASTER}
-        axi |= {f"s_axi_{n}": s for n, s in slave.items()}
-
-        # ---- the design under test, inside its shipped top when there is one
-        ports = {}
-        for name in axi:
-            ports[("i_" if name[6:] in _MASTER else "o_") + name] = axi[name]
-        if d.wrap is None:
-            ports |= {"i_clk": ClockSignal(), "i_rst": ResetSignal(), "o_irq": irq}
-            for name, member in d.dut.signature.members.items():
-                if name.startswith("f_core_"):
-                    value = getattr(self, name) if member.flow == In else core_out[name]
-                    ports[("i_" if member.flow == In else "o_") + name] = value
-            m.submodules.dut = Instance(d.dut_name, **ports)
-        else:
-            ports |= {"i_aclk": ClockSignal(), "i_aresetn": aresetn, "o_irq": irq}
-            m.submodules.dut = Instance(d.wrap, **ports)
-
-        bus = dict(i_i_clk=ClockSignal(), i_i_aresetn=aresetn)
-        for name, sig in axi.items():
-            bus[f"i_i_{name[6:]}"] = sig
-        m.submodules.axi = Instance(
-            "axil_slave_props",
-            p_AW=ADDR_BITS,
-            p_F_MAXOUT=d.max_outstanding,
-            p_F_OPT_RESET_COMB=int(d.reset_comb),
-            p_F_OPT_ONE_AT_A_TIME=int(self.regs),
-            o_f_awr_outstanding=Signal(4),
-            o_f_wr_outstanding=Signal(4),
-            o_f_rd_outstanding=Signal(4),
-            **{k: v for k, v in bus.items()},
-        )
-        if d.wrap is not None:
-            return m  # the core side is not reachable through the shipped top
-
-        # ---- the core side: a legal stream core, and a regfile that drives it legally
-        s_valid, s_ready = core_out["f_core_s_valid"], self.f_core_s_ready
-        m_valid, m_ready = self.f_core_m_valid, core_out["f_core_m_ready"]
-        clk_rst = dict(i_i_clk=ClockSignal(), i_i_aresetn=aresetn)
-        m.submodules.core = Instance(
-            "stream_core_stub",
-            **clk_rst,
-            i_i_s_valid=s_valid,
-            i_i_s_ready=s_ready,
-            i_i_m_valid=m_valid,
-            i_i_m_ready=m_ready,
-        )
-        s_payload = [v for n, v in sorted(core_out.items()) if n.startswith("f_core_s_")]
-        s_payload = [v for v in s_payload if v is not s_valid]
-        if s_payload and not self.regs:  # checked in the protocol task
-            from amaranth.hdl import Cat
-
-            payload = Cat(*s_payload)
-            m.submodules.core_in = Instance(
-                "stream_handshake",
-                p_WIDTH=len(payload),
-                p_SOURCE_IS_DUT=1,
-                **clk_rst,
-                i_i_valid=s_valid,
-                i_i_ready=s_ready,
-                i_i_payload=payload,
-            )
-        result_names = [
-            n
-            for n, mem in d.dut.signature.members.items()
-            if n.startswith("f_core_m_") and mem.flow == In and n != "f_core_m_valid"
-        ]
-        from amaranth.hdl import Cat
-
-        result_payload = Cat(*[getattr(self, n) for n in result_names])
-        m.submodules.core_out = Instance(
-            "stream_handshake",
-            p_WIDTH=len(result_payload),
-            p_SOURCE_IS_DUT=0,
-            **clk_rst,
-            i_i_valid=m_valid,
-            i_i_ready=m_ready,
-            i_i_payload=result_payload,
-        )
-        if not self.regs:
-            return m
-
-        # ---- register model
-        result = Signal()
-        m.d.comb += result.eq(m_valid & m_ready)
-        w = {n: Signal(ADDR_BITS if "addr" in n else 32 if "data" in n else 4 if "strb" in n else 1)
-             for n in ("wr_issue", "wr_addr", "wr_data", "wr_strb", "wr_active", "rd_take",
-                       "rd_addr", "rd_clean", "rd_quiet", "past_ok")}
-        m.submodules.watch = Instance(
-            "axil_watch",
-            p_AW=ADDR_BITS,
-            **{k: v for k, v in bus.items() if k[4:] not in ("wstrb", "bresp", "rdata", "rresp")
-               and k[4:] not in ("awaddr",)},
-            i_i_awaddr=axi["s_axi_awaddr"],
-            i_i_wstrb=axi["s_axi_wstrb"],
-            i_i_result=result,
-            o_o_wr_issue=w["wr_issue"],
-            o_o_wr_addr=w["wr_addr"],
-            o_o_wr_data=w["wr_data"],
-            o_o_wr_strb=w["wr_strb"],
-            o_o_wr_active=w["wr_active"],
-            o_o_rd_take=w["rd_take"],
-            o_o_rd_addr=w["rd_addr"],
-            o_o_rd_clean=w["rd_clean"],
-            o_o_rd_quiet=w["rd_quiet"],
-            o_f_past_ok=w["past_ok"],
-        )
-        rdata = slave["rdata"]
-        wr = dict(i_i_wr_issue=w["wr_issue"], i_i_wr_addr=w["wr_addr"],
-                  i_i_wr_data=w["wr_data"], i_i_wr_strb=w["wr_strb"])
-        rd = dict(i_i_rd_take=w["rd_take"], i_i_rd_addr=w["rd_addr"], i_i_rdata=rdata,
-                  i_i_past_ok=w["past_ok"])
-        c = d.checks
-        for name, offset, mask, zero in c.rw:
-            m.submodules[f"rw_{name.lower()}"] = Instance(
-                "axil_rw_word",
-                p_AW=ADDR_BITS,
-                p_ADDR=Const(offset, ADDR_BITS),
-                p_MASK=Const(mask, 32),
-                p_ZERO=Const(zero, 32),
-                **clk_rst, **wr, **rd,
-                i_i_rd_clean=w["rd_clean"],
-            )
-        for name, offset, value in c.const:
-            m.submodules[f"ro_{name.lower()}"] = Instance(
-                "axil_ro_const",
-                p_AW=ADDR_BITS,
-                p_ADDR=Const(offset, ADDR_BITS),
-                p_VALUE=Const(value, 32),
-                **rd,
-            )
-        for name, offset, port, width, signed in c.results:
-            m.submodules[f"out_{name.lower()}"] = Instance(
-                "axil_ro_result",
-                p_AW=ADDR_BITS,
-                p_ADDR=Const(offset, ADDR_BITS),
-                p_WIDTH=width,
-                p_SIGNED=int(signed),
-                **clk_rst, **rd,
-                i_i_result=result,
-                i_i_value=getattr(self, f"f_core_{port}"),
-                i_i_rd_quiet=w["rd_quiet"],
-            )
-        m.submodules.done = Instance(
-            "axil_done_model",
-            p_AW=ADDR_BITS,
-            p_STATUS_ADDR=Const(c.status, ADDR_BITS),
-            p_DONE_BIT=c.done_bit,
-            p_CTRL_ADDR=Const(c.ctrl, ADDR_BITS),
-            p_START_BIT=c.start_bit,
-            p_IRQ_EN_BIT=c.irq_en_bit,
-            **clk_rst, **wr, **rd,
-            i_i_result=result,
-            i_i_wr_active=w["wr_active"],
-            i_i_rd_clean=w["rd_clean"],
-            i_i_rd_quiet=w["rd_quiet"],
-            i_i_irq=irq,
-        )
-        m.submodules.resp = Instance(
-            "axil_resp_model",
-            p_AW=ADDR_BITS,
-            p_MAPPED=Const(c.mapped, 1 << (ADDR_BITS - 2)),
-            p_UNMAPPED_RESP=Const(d.unmapped_resp, 2),
-            **clk_rst,
-            i_i_wr_issue=w["wr_issue"],
-            i_i_wr_addr=w["wr_addr"],
-            i_i_bvalid=slave["bvalid"],
-            i_i_bready=axi["s_axi_bready"],
-            i_i_bresp=slave["bresp"],
-            i_i_rd_take=w["rd_take"],
-            i_i_rd_addr=w["rd_addr"],
-            i_i_rdata=rdata,
-            i_i_rresp=slave["rresp"],
-            i_i_past_ok=w["past_ok"],
-        )
+        signals, conns = {}, {}
+        for name, (flow, shape) in self._ports.items():
+            if flow == In:
+                signals[name] = getattr(self, name)
+                conns[f"i_{name}"] = signals[name]
+            else:
+                signals[name] = Signal(shape, name=name)
+                conns[f"o_{name}"] = signals[name]
+        m.submodules.dut = Instance(self._dut_name, **conns)
+        self._attach(m, signals)
         return m
 
 
-def _top_rtlil(design: AxilDesign, *, regs: bool) -> str:
-    return rtlil.convert(FormalTop(design, regs=regs), name="formal_top", emit_src=False)
+# ---- property instances ------------------------------------------------------------------
 
 
-def axil_tasks(design: AxilDesign, *, prefix: str, depth: int = 20) -> dict[str, FormalTask]:
-    """The ``protocol``, ``regs`` and ``cover`` tasks of ``design`` (named ``<prefix>_*``)."""
-    dut_il = rtlil.convert(design.dut, name=design.dut_name, emit_src=False)
-    props = property_sources("axil_slave.sv", "axil_regs.sv", "stream.sv")
-    extra = dict(design.extra_sources)
-    common = {"dut.il": dut_il, **extra, **props}
-    # a shipped top leaves the stub's ports unconnected: make them free
-    commands = ("flatten", "setundef -undriven -anyseq") if design.wrap is not None else ()
-    tasks = {}
-    for kind, mode, regs in (("protocol", "bmc", False), ("regs", "bmc", True),
-                             ("cover", "cover", False)):
-        if design.wrap is not None and kind == "regs":
+def _clocked(p) -> dict:
+    return {"i_i_clk": p["aclk"], "i_i_aresetn": p["aresetn"]}
+
+
+def _protocol(m: Module, p: dict, *, addr_bits: int, reset_comb: bool = True) -> None:
+    """hw.axil_regfile's documented protocol: at most one write and one read outstanding,
+    each answered in the next clock, nothing valid in any reset clock."""
+    m.submodules.axi = Instance(
+        "axil_slave_props",
+        p_AW=addr_bits,
+        p_F_MAXOUT=1,
+        p_F_OPT_RESET_COMB=int(reset_comb),
+        p_F_OPT_RESP_NEXT_CLOCK=1,
+        **_clocked(p),
+        **{f"i_i_{n}": p[f"s_axi_{n}"] for n in _MASTER + _SLAVE},
+        o_f_awr_outstanding=Signal(4),
+        o_f_wr_outstanding=Signal(4),
+        o_f_rd_outstanding=Signal(4),
+    )
+
+
+def _watch(m: Module, p: dict, *, addr_bits: int, result) -> dict:
+    widths = {"wr_addr": addr_bits, "rd_addr": addr_bits, "wr_data": 32, "wr_strb": 4}
+    names = ("wr_issue", "wr_addr", "wr_data", "wr_strb", "wr_active", "ar_hs", "rd_show")
+    names += ("rd_addr", "rd_clean", "rd_quiet")
+    w = {n: Signal(widths.get(n, 1), name=f"w_{n}") for n in names}
+    w["past_ok"] = Signal(name="w_past_ok")
+    bus = ("awaddr", "awvalid", "awready", "wdata", "wstrb", "wvalid", "wready", "bvalid")
+    bus += ("bready", "araddr", "arvalid", "arready", "rvalid", "rready")
+    m.submodules.watch = Instance(
+        "axil_watch",
+        p_AW=addr_bits,
+        **_clocked(p),
+        **{f"i_i_{n}": p[f"s_axi_{n}"] for n in bus},
+        i_i_result=result,
+        **{f"o_o_{n}": w[n] for n in names},
+        o_f_past_ok=w["past_ok"],
+    )
+    return w
+
+
+def _addr(offset: int, addr_bits: int) -> Const:
+    return Const(offset, addr_bits)
+
+
+def _write_read_ports(p: dict, w: dict) -> tuple[dict, dict]:
+    """Instance ports of the watched write (issue, address, data, strobes) and read."""
+    wr = {f"i_i_{n}": w[n] for n in ("wr_issue", "wr_addr", "wr_data", "wr_strb")}
+    rd = {"i_i_rd_show": w["rd_show"], "i_i_rd_addr": w["rd_addr"], "i_i_past_ok": w["past_ok"]}
+    rd["i_i_rdata"] = p["s_axi_rdata"]
+    return wr, rd
+
+
+def _const_check(m: Module, reg, where: dict, rd: dict) -> bool:
+    """An axil_ro_const for a constant register (True), nothing for another (False)."""
+    if reg.value is None:
+        return False
+    m.submodules[f"const_{reg.name.lower()}"] = Instance(
+        "axil_ro_const", **where, p_VALUE=Const(reg.value, 32), **rd
+    )
+    return True
+
+
+def _regfile_model(m: Module, p: dict, w: dict, rmap: RegisterMap) -> None:
+    """One field model per field of ``rmap`` (axil_regs.sv), the interrupt, responses."""
+    from hw.axil_regfile import field_port
+
+    ab = rmap.addr_bits
+    wr, rd = _write_read_ports(p, w)
+    irq_terms = []
+    for reg in rmap.registers:
+        tag = reg.name.lower()
+        where = {"p_AW": ab, "p_ADDR": _addr(reg.offset, ab)}
+        if _const_check(m, reg, where, rd):
             continue
-        tasks[kind] = FormalTask(
-            name=f"{prefix}_{kind}",
-            top="formal_top",
-            mode=mode,
-            depth=depth,
-            sources={"top.il": _top_rtlil(design, regs=regs), **common},
-            commands=commands,
+        used = 0
+        for f in reg.fields:
+            used |= f.mask
+            port = p[field_port(reg, f)]
+            here = {**where, "p_LSB": f.lsb, "p_WIDTH": f.width, "i_i_port": port}
+            name = f"{f.access}_{tag}_{f.name.lower()}"
+            if f.access == "rw":
+                m.submodules[name] = Instance(
+                    "axil_field_rw",
+                    **here,
+                    p_RESET=Const(f.reset, f.width),
+                    **_clocked(p),
+                    **wr,
+                    **rd,
+                    i_i_ar_hs=w["ar_hs"],
+                )
+            elif f.access == "ro":
+                m.submodules[name] = Instance(
+                    "axil_field_ro", **here, i_i_clk=p["aclk"], i_i_ar_hs=w["ar_hs"], **rd
+                )
+            elif f.access == "w1s":
+                m.submodules[name] = Instance("axil_field_w1s", **here, **_clocked(p), **wr, **rd)
+            elif f.access == "w1c":
+                clr = p[f"{field_port(reg, f)}_clr"] if f.hw_clear else Const(0, f.width)
+                m.submodules[name] = Instance(
+                    "axil_field_w1c",
+                    **here,
+                    p_HW_CLEAR=int(f.hw_clear),
+                    **_clocked(p),
+                    **wr,
+                    **rd,
+                    i_i_ar_hs=w["ar_hs"],
+                    i_i_set=p[f"{field_port(reg, f)}_set"],
+                    i_i_clr=clr,
+                )
+                if f.irq_enable is not None:
+                    en_reg, en_field = f.irq_enable.split(".")
+                    en = rmap.by_name(en_reg)
+                    en_f = next(x for x in en.fields if x.name == en_field)
+                    irq_terms.append((port & p[field_port(en, en_f)]).any())
+            else:
+                raise ValueError(f"{reg.name}.{f.name}: no formal model for {f.access!r}")
+        if used != 0xFFFF_FFFF:
+            m.submodules[f"rsvd_{tag}"] = Instance(
+                "axil_reserved_zero", **where, p_MASK=Const(0xFFFF_FFFF & ~used, 32), **rd
+            )
+    want_irq = Const(0, 1)
+    for term in irq_terms:
+        want_irq = want_irq | term
+    m.submodules.irq = Instance(
+        "axil_irq_model", i_i_past_ok=w["past_ok"], i_i_irq=p["irq"], i_i_want=want_irq
+    )
+    _responses(m, p, w, rmap)
+
+
+def _responses(m: Module, p: dict, w: dict, rmap: RegisterMap) -> None:
+    ab = rmap.addr_bits
+    mapped = 0
+    for reg in rmap.registers:
+        mapped |= 1 << (reg.offset >> 2)
+    m.submodules.resp = Instance(
+        "axil_resp_model",
+        p_AW=ab,
+        p_MAPPED=Const(mapped, 1 << (ab - 2)),
+        p_UNMAPPED_RESP=Const(0, 2),  # hw.axil_regfile: unmapped words read 0 with OKAY
+        **_clocked(p),
+        i_i_wr_issue=w["wr_issue"],
+        i_i_wr_addr=w["wr_addr"],
+        i_i_bvalid=p["s_axi_bvalid"],
+        i_i_bready=p["s_axi_bready"],
+        i_i_bresp=p["s_axi_bresp"],
+        i_i_rd_show=w["rd_show"],
+        i_i_rd_addr=w["rd_addr"],
+        i_i_rdata=p["s_axi_rdata"],
+        i_i_rresp=p["s_axi_rresp"],
+        i_i_past_ok=w["past_ok"],
+    )
+
+
+def _core_side(m: Module, p: dict, constants, *, check_input: bool):
+    """The stub's assumptions (a legal core) and, with ``check_input``, the stream rules on
+    what the bus top offers the core. Returns the result strobe (output handshake)."""
+    clocked = _clocked(p)
+    s_valid, s_ready = p["f_core_s_valid"], p["f_core_s_ready"]
+    m_valid, m_ready = p["f_core_m_valid"], p["f_core_m_ready"]
+    m.submodules.core = Instance(
+        "stream_core_stub",
+        p_IDLE_READY=1,
+        **clocked,
+        i_i_s_valid=s_valid,
+        i_i_s_ready=s_ready,
+        i_i_m_valid=m_valid,
+        i_i_m_ready=m_ready,
+    )
+    c = constants
+    results = [p[f"f_core_m_{n}"] for n in c.output_names]
+    results += [p[f"f_core_m_{n}_saturated"] for n in c.input_names]
+    results.append(p["f_core_m_no_rule_fired"])
+    out_payload = Cat(*results)
+    m.submodules.core_out = Instance(
+        "stream_handshake",
+        p_WIDTH=len(out_payload),
+        p_SOURCE_IS_DUT=0,
+        **clocked,
+        i_i_valid=m_valid,
+        i_i_ready=m_ready,
+        i_i_payload=out_payload,
+    )
+    if check_input:
+        in_payload = Cat(*[p[f"f_core_s_{n}"] for n in c.input_names])
+        m.submodules.core_in = Instance(
+            "stream_handshake",
+            p_WIDTH=len(in_payload),
+            p_SOURCE_IS_DUT=1,
+            **clocked,
+            i_i_valid=s_valid,
+            i_i_ready=s_ready,
+            i_i_payload=in_payload,
         )
-    return tasks
+    result = Signal(name="core_result")
+    m.d.comb += result.eq(m_valid & m_ready)
+    return result
+
+
+def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result) -> None:
+    """Bus-level model of a fuzzy bus top: rw words, constants, results, DONE and irq."""
+    ab = rmap.addr_bits
+    c = constants
+    wr, rd = _write_read_ports(p, w)
+    for reg in rmap.registers:
+        tag = reg.name.lower()
+        where = {"p_AW": ab, "p_ADDR": _addr(reg.offset, ab)}
+        if _const_check(m, reg, where, rd):
+            continue
+        rw = sum(f.mask for f in reg.fields if f.access == "rw")
+        if rw and reg.signal is None:  # IN_* words feed the core: checked by core_in
+            zero = sum(f.mask for f in reg.fields if f.access == "w1s")
+            zero |= 0xFFFF_FFFF & ~sum(f.mask for f in reg.fields)
+            m.submodules[f"rw_{tag}"] = Instance(
+                "axil_rw_word",
+                **where,
+                p_MASK=Const(rw, 32),
+                p_ZERO=Const(zero, 32),
+                **_clocked(p),
+                **wr,
+                **rd,
+                i_i_rd_clean=w["rd_clean"],
+            )
+        if reg.signal is not None and reg.signal.startswith("m_"):
+            name = reg.signal.removeprefix("m_")
+            fmt = c.output_formats[c.output_names.index(name)]
+            m.submodules[f"out_{tag}"] = Instance(
+                "axil_ro_result",
+                **where,
+                p_WIDTH=fmt.width,
+                p_SIGNED=int(fmt.signed),
+                **_clocked(p),
+                **rd,
+                i_i_result=result,
+                i_i_value=p[f"f_core_{reg.signal}"],
+                i_i_rd_quiet=w["rd_quiet"],
+            )
+    status, ctrl = rmap.by_name("STATUS"), rmap.by_name("CTRL")
+
+    def bit(reg, name):
+        return next(f.lsb for f in reg.fields if f.name == name)
+
+    m.submodules.done = Instance(
+        "axil_done_model",
+        p_AW=ab,
+        p_STATUS_ADDR=_addr(status.offset, ab),
+        p_DONE_BIT=bit(status, "DONE"),
+        p_CTRL_ADDR=_addr(ctrl.offset, ab),
+        p_START_BIT=bit(ctrl, "START"),
+        p_IRQ_EN_BIT=bit(ctrl, "IRQ_EN"),
+        **_clocked(p),
+        **wr,
+        **rd,
+        i_i_result=result,
+        i_i_wr_active=w["wr_active"],
+        i_i_rd_clean=w["rd_clean"],
+        i_i_rd_quiet=w["rd_quiet"],
+        i_i_irq=p["irq"],
+    )
+    _responses(m, p, w, rmap)
+
+
+# ---- tasks ---------------------------------------------------------------------------------
+
+
+def formal_task(
+    name, mode, depth, dut, attach, *, ports=None, engine=None, commands=()
+) -> FormalTask:
+    """A task checking ``dut`` (an Amaranth component) with the properties ``attach`` adds
+    (``attach(m, signals)``, see :class:`FormalTop`); ``ports`` defaults to
+    :func:`flat_ports`; ``commands`` run after ``prep``."""
+    dut_name = "dut"
+    ports = flat_ports(dut) if ports is None else ports
+    top = FormalTop(dut_name=dut_name, ports=ports, attach=attach)
+    sources = {
+        "top.il": rtlil.convert(top, name="formal_top", emit_src=False),
+        "dut.il": rtlil.convert(dut, name=dut_name, emit_src=False),
+        **property_sources(),
+    }
+    extra = {} if engine is None else {"engine": engine}
+    return FormalTask(
+        name=name,
+        top="formal_top",
+        mode=mode,
+        depth=depth,
+        sources=sources,
+        commands=tuple(commands),
+        **extra,
+    )
+
+
+def regfile_tasks(
+    rmap: RegisterMap, *, plant: frozenset[str] = frozenset(), prefix: str = "regfile"
+) -> dict[str, FormalTask]:
+    """Tasks of the register file of ``rmap`` (with the defects ``plant`` put back):
+    ``protocol`` and ``regs`` (k-induction: closes at k = 2 and k = 3, depths 4 and 6 leave
+    room), ``cover`` (every cover within 8 clocks; they need 4)."""
+    from hw.axil_regfile import AxiLiteRegisterFile
+
+    def dut():
+        return AxiLiteRegisterFile(regmap=rmap, plant=plant)
+
+    ab = rmap.addr_bits
+
+    def protocol(m, p):
+        _protocol(m, p, addr_bits=ab)
+
+    def regs(m, p):
+        _protocol(m, p, addr_bits=ab)
+        w = _watch(m, p, addr_bits=ab, result=Const(0, 1))
+        _regfile_model(m, p, w, rmap)
+
+    return {
+        "protocol": formal_task(f"{prefix}_protocol", "prove", 4, dut(), protocol),
+        "regs": formal_task(f"{prefix}_regs", "prove", 6, dut(), regs),
+        "cover": formal_task(f"{prefix}_cover", "cover", 8, dut(), protocol),
+    }
+
+
+def top_tasks(
+    constants,
+    rmap: RegisterMap,
+    *,
+    make_bus: Callable,
+    latency: int = 1,
+    prefix: str = "top",
+) -> dict[str, FormalTask]:
+    """Tasks of the bus top ``make_bus(core)`` of a fuzzy core of ``constants``, with the
+    core cut away (:class:`CoreStub`, ready while idle): ``protocol`` (slave rules and the
+    stream rules towards the core) and ``regs`` (bus-level register model, DONE and irq end
+    to end from the core's result), both BMC to depth 20: models that see the top only
+    through its ports do not close by induction (the glue's state is not visible)."""
+    ab = rmap.addr_bits
+
+    def dut():
+        return FormalDut(stub=CoreStub(constants, latency=latency), make_bus=make_bus)
+
+    def protocol(m, p):
+        _protocol(m, p, addr_bits=ab)
+        _core_side(m, p, constants, check_input=True)
+
+    def regs(m, p):
+        _protocol(m, p, addr_bits=ab)
+        result = _core_side(m, p, constants, check_input=False)
+        w = _watch(m, p, addr_bits=ab, result=result)
+        _top_model(m, p, w, rmap, constants, result)
+
+    return {
+        "protocol": formal_task(f"{prefix}_protocol", "bmc", 20, dut(), protocol),
+        "regs": formal_task(f"{prefix}_regs", "bmc", 20, dut(), regs),
+    }

@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: MIT
 // Register model of an AXI4-Lite register file, seen from the bus (and from the core side
 // for results): one watcher tracks the current write and read, and one small module per
-// register checks what a read returns. Needs a master that keeps at most one write and one
-// read in flight (axil_slave_props with F_OPT_ONE_AT_A_TIME). Addresses decode by WORD
+// register checks what a read returns. It follows one write and one read at a time (the
+// slave's outstanding bound, F_MAXOUT = 1, is asserted by axil_slave_props; a new request in
+// the clock the previous response is taken is fine). Addresses decode by WORD
 // (addr[AW-1:2]): every byte address of a word is the word.
 //
-// A read is "clean" when no write was between request and response from the clock its
-// address was taken to the clock its data was taken, and "quiet" when no core result
-// arrived in that window; a register whose value may legally change in the window is
-// checked only on clean (and quiet) reads. A write is "issued" in the clock that completes
+// A read is checked in every clock its response is on the bus (RVALID), which is the same as
+// checking it when taken (RDATA is held, axil_slave_props) and keeps the check inductive. A
+// read is "clean" when no write was open between the clock its address was taken and now,
+// and "quiet" when no core result arrived in that window; a bus-level model whose register
+// may legally change in the window checks only clean (and quiet) reads. A write is "issued" in the clock that completes
 // its second handshake (AW or W); models update at the end of that clock.
 `default_nettype none
 
@@ -37,7 +39,8 @@ module axil_watch #(
     output wire [31:0]  o_wr_data,
     output wire [3:0]   o_wr_strb,
     output wire         o_wr_active,   // a write is between its first handshake and B
-    output wire         o_rd_take,     // read data taken in this clock (R handshake)
+    output wire         o_ar_hs,       // read address taken in this clock
+    output wire         o_rd_show,     // the read's response is on the bus (RVALID)
     output wire [AW-1:0] o_rd_addr,
     output wire         o_rd_clean,
     output wire         o_rd_quiet,
@@ -54,41 +57,48 @@ module axil_watch #(
     always @(posedge i_clk) past_resetn <= i_aresetn;
     always @(*) f_past_ok = past_resetn && i_aresetn;
 
-    // ---- the write in flight
-    reg aw_have, w_have, wr_done;
+    // ---- the write: its address and data, from their handshakes to its issue
+    reg aw_have, w_have, wr_open;
     reg [AW-1:0] aw_q;
     reg [31:0] w_q;
     reg [3:0] s_q;
-    initial {aw_have, w_have, wr_done} = 3'b000;
+    initial {aw_have, w_have, wr_open} = 3'b000;
     always @(posedge i_clk)
-        if (!i_aresetn || b_hs) {aw_have, w_have, wr_done} <= 3'b000;
+        if (!i_aresetn) {aw_have, w_have} <= 2'b00;
+        else if (o_wr_issue) {aw_have, w_have} <= 2'b00;
         else begin
             if (aw_hs) begin aw_have <= 1'b1; aw_q <= i_awaddr; end
             if (w_hs) begin w_have <= 1'b1; w_q <= i_wdata; s_q <= i_wstrb; end
-            if (o_wr_issue) wr_done <= 1'b1;
         end
-    assign o_wr_issue = !wr_done && (aw_hs || aw_have) && (w_hs || w_have);
+    // a write is open from its first handshake to its response
+    always @(posedge i_clk)
+        if (!i_aresetn) wr_open <= 1'b0;
+        else if (aw_hs || w_hs) wr_open <= 1'b1;
+        else if (b_hs) wr_open <= 1'b0;
+    assign o_wr_issue = (aw_hs || aw_have) && (w_hs || w_have);
     assign o_wr_addr = aw_hs ? i_awaddr : aw_q;
     assign o_wr_data = w_hs ? i_wdata : w_q;
     assign o_wr_strb = w_hs ? i_wstrb : s_q;
-    assign o_wr_active = aw_have || w_have || aw_hs || w_hs;
+    assign o_wr_active = wr_open || aw_hs || w_hs;
 
-    // ---- the read in flight
+    // ---- the read: its address from AR to R (a new AR may come in the clock R is taken)
     reg rd_have, clean_q, quiet_q;
     reg [AW-1:0] ar_q;
     initial rd_have = 1'b0;
     always @(posedge i_clk)
-        if (!i_aresetn || r_hs) rd_have <= 1'b0;
+        if (!i_aresetn) rd_have <= 1'b0;
         else if (ar_hs) begin
             rd_have <= 1'b1;
             ar_q <= i_araddr;
             clean_q <= !o_wr_active;
             quiet_q <= !i_result;
         end else begin
+            if (r_hs) rd_have <= 1'b0;
             if (o_wr_active) clean_q <= 1'b0;
             if (i_result) quiet_q <= 1'b0;
         end
-    assign o_rd_take = r_hs && rd_have;
+    assign o_ar_hs = ar_hs;
+    assign o_rd_show = i_rvalid && i_aresetn && rd_have;
     assign o_rd_addr = ar_q;
     assign o_rd_clean = clean_q && !o_wr_active;
     assign o_rd_quiet = quiet_q && !i_result;
@@ -108,7 +118,7 @@ module axil_rw_word #(
     input wire [AW-1:0] i_wr_addr,
     input wire [31:0]   i_wr_data,
     input wire [3:0]    i_wr_strb,
-    input wire          i_rd_take,
+    input wire          i_rd_show,
     input wire [AW-1:0] i_rd_addr,
     input wire          i_rd_clean,
     input wire [31:0]   i_rdata,
@@ -121,7 +131,7 @@ module axil_rw_word #(
         if (!i_aresetn) shadow <= RESET;
         else if (i_wr_issue && i_wr_addr[AW-1:2] == ADDR[AW-1:2])
             shadow <= ((shadow & ~bytes) | (i_wr_data & bytes)) & MASK;
-    always @(*) if (i_past_ok && i_rd_take && i_rd_clean && i_rd_addr[AW-1:2] == ADDR[AW-1:2]) begin
+    always @(*) if (i_past_ok && i_rd_show && i_rd_clean && i_rd_addr[AW-1:2] == ADDR[AW-1:2]) begin
         a_rw_reads_written_bytes: assert((i_rdata & MASK) == shadow);
         a_rw_reserved_bits_zero: assert((i_rdata & ZERO) == 0);
     end
@@ -133,12 +143,12 @@ module axil_ro_const #(
     parameter [AW-1:0] ADDR = 0,
     parameter [31:0] VALUE = 0
 ) (
-    input wire          i_rd_take,
+    input wire          i_rd_show,
     input wire [AW-1:0] i_rd_addr,
     input wire [31:0]   i_rdata,
     input wire          i_past_ok
 );
-    always @(*) if (i_past_ok && i_rd_take && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
+    always @(*) if (i_past_ok && i_rd_show && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
         a_ro_constant: assert(i_rdata == VALUE);
 endmodule
 
@@ -154,7 +164,7 @@ module axil_ro_result #(
     input wire             i_aresetn,
     input wire             i_result,
     input wire [WIDTH-1:0] i_value,
-    input wire             i_rd_take,
+    input wire             i_rd_show,
     input wire [AW-1:0]    i_rd_addr,
     input wire             i_rd_quiet,
     input wire [31:0]      i_rdata,
@@ -168,7 +178,7 @@ module axil_ro_result #(
         else if (i_result) begin have <= 1'b1; shadow <= i_value; end
     wire [31:0] want = SIGNED ? {{(32 - WIDTH){shadow[WIDTH-1]}}, shadow}
                               : {{(32 - WIDTH){1'b0}}, shadow};
-    always @(*) if (i_past_ok && have && i_rd_take && i_rd_quiet
+    always @(*) if (i_past_ok && have && i_rd_show && i_rd_quiet
                     && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
         a_ro_reads_core_result: assert(i_rdata == want);
 endmodule
@@ -192,7 +202,7 @@ module axil_done_model #(
     input wire [31:0]   i_wr_data,
     input wire [3:0]    i_wr_strb,
     input wire          i_wr_active,
-    input wire          i_rd_take,
+    input wire          i_rd_show,
     input wire [AW-1:0] i_rd_addr,
     input wire          i_rd_clean,
     input wire          i_rd_quiet,
@@ -217,7 +227,7 @@ module axil_done_model #(
             else if (clear) cleared <= 1'b1;
             if (to_ctrl && i_wr_strb[IRQ_EN_BIT / 8]) irq_en <= i_wr_data[IRQ_EN_BIT];
         end
-    wire status_read = i_past_ok && i_rd_take && i_rd_clean && i_rd_quiet
+    wire status_read = i_past_ok && i_rd_show && i_rd_clean && i_rd_quiet
                        && i_rd_addr[AW-1:2] == STATUS_ADDR[AW-1:2];
     always @(*) if (status_read) begin
         if (pending) a_done_never_lost: assert(i_rdata[DONE_BIT]);
@@ -243,21 +253,192 @@ module axil_resp_model #(
     input wire          i_bvalid,
     input wire          i_bready,
     input wire [1:0]    i_bresp,
-    input wire          i_rd_take,
+    input wire          i_rd_show,
     input wire [AW-1:0] i_rd_addr,
     input wire [31:0]   i_rdata,
     input wire [1:0]    i_rresp,
     input wire          i_past_ok
 );
     reg [AW-1:0] wa;
-    always @(posedge i_clk) if (i_wr_issue) wa <= i_wr_addr;
+    reg w_have;
+    initial w_have = 1'b0;
+    always @(posedge i_clk)
+        if (!i_aresetn) w_have <= 1'b0;
+        else if (i_wr_issue) begin w_have <= 1'b1; wa <= i_wr_addr; end
+        else if (i_bvalid && i_bready) w_have <= 1'b0;
     wire w_mapped = MAPPED[wa[AW-1:2]];
     wire r_mapped = MAPPED[i_rd_addr[AW-1:2]];
-    always @(*) if (i_past_ok && i_bvalid && i_bready)
+    always @(*) if (i_past_ok && i_bvalid && w_have)
         a_bresp_as_documented: assert(i_bresp == (w_mapped ? 2'b00 : UNMAPPED_RESP));
-    always @(*) if (i_past_ok && i_rd_take) begin
+    always @(*) if (i_past_ok && i_rd_show) begin
         a_rresp_as_documented: assert(i_rresp == (r_mapped ? 2'b00 : UNMAPPED_RESP));
         if (!r_mapped && UNMAPPED_RESP == 2'b00) a_unmapped_reads_zero: assert(i_rdata == 0);
     end
+endmodule
+
+// ---- field models of the register file (hw.axil_regfile), one per field of the map. The
+// hardware ports of the file are free inputs of the formal top: `i_port` is the field's
+// port (ro: the hardware value; rw/w1s/w1c: the file's output), `i_set` / `i_clr` the
+// event's hardware set / clear inputs. LSB/WIDTH place the field in its word.
+
+// rw: the port holds the written bytes (WSTRB per byte lane) and a read returns them.
+module axil_field_rw #(
+    parameter integer AW = 12,
+    parameter [AW-1:0] ADDR = 0,
+    parameter integer LSB = 0,
+    parameter integer WIDTH = 1,
+    parameter [WIDTH-1:0] RESET = 0
+) (
+    input wire             i_clk,
+    input wire             i_aresetn,
+    input wire             i_wr_issue,
+    input wire [AW-1:0]    i_wr_addr,
+    input wire [31:0]      i_wr_data,
+    input wire [3:0]       i_wr_strb,
+    input wire             i_ar_hs,
+    input wire             i_rd_show,
+    input wire [AW-1:0]    i_rd_addr,
+    input wire [31:0]      i_rdata,
+    input wire             i_past_ok,
+    input wire [WIDTH-1:0] i_port
+);
+    wire [31:0] lanes = {{8{i_wr_strb[3]}}, {8{i_wr_strb[2]}}, {8{i_wr_strb[1]}}, {8{i_wr_strb[0]}}};
+    wire [WIDTH-1:0] sel = lanes[LSB +: WIDTH];
+    reg [WIDTH-1:0] shadow;
+    initial shadow = RESET;
+    always @(posedge i_clk)
+        if (!i_aresetn) shadow <= RESET;
+        else if (i_wr_issue && i_wr_addr[AW-1:2] == ADDR[AW-1:2])
+            shadow <= (shadow & ~sel) | (i_wr_data[LSB +: WIDTH] & sel);
+    always @(*) if (i_past_ok) a_rw_port_holds_written_bytes: assert(i_port == shadow);
+    reg [WIDTH-1:0] seen;  // the value of the clock the read address was taken
+    always @(posedge i_clk) if (i_ar_hs) seen <= shadow;
+    always @(*) if (i_past_ok && i_rd_show && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
+        a_rw_reads_written_bytes: assert(i_rdata[LSB +: WIDTH] == seen);
+endmodule
+
+// ro: a read returns the port's value of the clock its address was taken.
+module axil_field_ro #(
+    parameter integer AW = 12,
+    parameter [AW-1:0] ADDR = 0,
+    parameter integer LSB = 0,
+    parameter integer WIDTH = 1
+) (
+    input wire             i_clk,
+    input wire             i_ar_hs,
+    input wire             i_rd_show,
+    input wire [AW-1:0]    i_rd_addr,
+    input wire [31:0]      i_rdata,
+    input wire             i_past_ok,
+    input wire [WIDTH-1:0] i_port
+);
+    reg [WIDTH-1:0] seen;
+    always @(posedge i_clk) if (i_ar_hs) seen <= i_port;
+    always @(*) if (i_past_ok && i_rd_show && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
+        a_ro_reads_hardware_value: assert(i_rdata[LSB +: WIDTH] == seen);
+endmodule
+
+// w1s: reads 0; the port pulses the written 1s (strobed lanes) in the clock after the write.
+module axil_field_w1s #(
+    parameter integer AW = 12,
+    parameter [AW-1:0] ADDR = 0,
+    parameter integer LSB = 0,
+    parameter integer WIDTH = 1
+) (
+    input wire             i_clk,
+    input wire             i_aresetn,
+    input wire             i_wr_issue,
+    input wire [AW-1:0]    i_wr_addr,
+    input wire [31:0]      i_wr_data,
+    input wire [3:0]       i_wr_strb,
+    input wire             i_rd_show,
+    input wire [AW-1:0]    i_rd_addr,
+    input wire [31:0]      i_rdata,
+    input wire             i_past_ok,
+    input wire [WIDTH-1:0] i_port
+);
+    wire [31:0] lanes = {{8{i_wr_strb[3]}}, {8{i_wr_strb[2]}}, {8{i_wr_strb[1]}}, {8{i_wr_strb[0]}}};
+    reg [WIDTH-1:0] want;
+    initial want = 0;
+    always @(posedge i_clk)
+        if (!i_aresetn) want <= 0;
+        else if (i_wr_issue && i_wr_addr[AW-1:2] == ADDR[AW-1:2])
+            want <= i_wr_data[LSB +: WIDTH] & lanes[LSB +: WIDTH];
+        else want <= 0;
+    always @(*) if (i_past_ok) a_w1s_pulse_after_write: assert(i_port == want);
+    always @(*) if (i_past_ok && i_rd_show && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
+        a_w1s_reads_zero: assert(i_rdata[LSB +: WIDTH] == 0);
+endmodule
+
+// w1c event: a hardware set is never lost (the flag is 1 in the clock after any set, whatever
+// was written in the clock of the set); a write of 1 (or a hardware clear) with no set in
+// the same clock clears it; nothing else changes it; a read returns the flag of the clock
+// its address was taken.
+module axil_field_w1c #(
+    parameter integer AW = 12,
+    parameter [AW-1:0] ADDR = 0,
+    parameter integer LSB = 0,
+    parameter integer WIDTH = 1,
+    parameter [0:0] HW_CLEAR = 1'b0
+) (
+    input wire             i_clk,
+    input wire             i_aresetn,
+    input wire             i_wr_issue,
+    input wire [AW-1:0]    i_wr_addr,
+    input wire [31:0]      i_wr_data,
+    input wire [3:0]       i_wr_strb,
+    input wire             i_ar_hs,
+    input wire             i_rd_show,
+    input wire [AW-1:0]    i_rd_addr,
+    input wire [31:0]      i_rdata,
+    input wire             i_past_ok,
+    input wire [WIDTH-1:0] i_port,
+    input wire [WIDTH-1:0] i_set,
+    input wire [WIDTH-1:0] i_clr
+);
+    wire [31:0] lanes = {{8{i_wr_strb[3]}}, {8{i_wr_strb[2]}}, {8{i_wr_strb[1]}}, {8{i_wr_strb[0]}}};
+    wire [WIDTH-1:0] sw_clear = (i_wr_issue && i_wr_addr[AW-1:2] == ADDR[AW-1:2])
+                                ? i_wr_data[LSB +: WIDTH] & lanes[LSB +: WIDTH] : 0;
+    wire [WIDTH-1:0] clear = sw_clear | (HW_CLEAR ? i_clr : {WIDTH{1'b0}});
+    reg [WIDTH-1:0] past_set, past_clear, past_flag, flag_read;
+    always @(posedge i_clk) begin
+        past_set <= i_set;
+        past_clear <= clear;
+        past_flag <= i_port;
+    end
+    always @(*) if (i_past_ok) begin
+        a_event_set_never_lost: assert((i_port & past_set) == past_set);
+        a_event_w1c_clears: assert((i_port & past_clear & ~past_set) == 0);
+        a_event_holds: assert((i_port & ~past_set & ~past_clear) == (past_flag & ~past_set & ~past_clear));
+    end
+    // the value a read returns: the flag of the clock its address was taken
+    always @(posedge i_clk) if (i_ar_hs) flag_read <= i_port;
+    always @(*) if (i_past_ok && i_rd_show && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
+        a_event_reads_flag: assert(i_rdata[LSB +: WIDTH] == flag_read);
+endmodule
+
+// irq is the OR of the enabled events (computed by the harness from the field ports, each
+// of which its own field model checks).
+module axil_irq_model (
+    input wire i_past_ok,
+    input wire i_irq,
+    input wire i_want
+);
+    always @(*) if (i_past_ok) a_irq_is_enabled_events: assert(i_irq == i_want);
+endmodule
+
+// Bits of a mapped word that no field covers read 0.
+module axil_reserved_zero #(
+    parameter integer AW = 12,
+    parameter [AW-1:0] ADDR = 0,
+    parameter [31:0] MASK = 0
+) (
+    input wire          i_rd_show,
+    input wire [AW-1:0] i_rd_addr,
+    input wire [31:0]   i_rdata,
+    input wire          i_past_ok
+);
+    always @(*) if (i_past_ok && i_rd_show && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
+        a_reserved_bits_read_zero: assert((i_rdata & MASK) == 0);
 endmodule
 `default_nettype wire

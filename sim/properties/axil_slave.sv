@@ -7,8 +7,7 @@
 // valid/stable rules, the outstanding counters and "no response without a request". Changes
 // here: fixed single-reset style (synchronous, active low), every property labelled so the
 // runner can name it, an optional same-cycle reset check (BVALID/RVALID low in EVERY reset
-// cycle, not only the one after), an explicit outstanding bound F_MAXOUT, an optional
-// one-transaction-at-a-time master (for the register model), and the covers of issue 14
+// cycle, not only the one after), an explicit outstanding bound F_MAXOUT, and the covers of issue 14
 // (back-to-back writes and reads, AW before W, W before AW, read during write).
 `default_nettype none
 module axil_slave_props #(
@@ -19,8 +18,9 @@ module axil_slave_props #(
     parameter integer F_MAXOUT = 2,
     // 1: BVALID/RVALID must be low in every cycle ARESETn is low (not only the cycle after)
     parameter [0:0] F_OPT_RESET_COMB = 1'b0,
-    // 1: the master starts a new write (read) only after the previous response was taken
-    parameter [0:0] F_OPT_ONE_AT_A_TIME = 1'b0
+    // 1: a slave without a request queue: every accepted request shows its response from the
+    // next clock on (outstanding count == response valid), which also closes k-induction
+    parameter [0:0] F_OPT_RESP_NEXT_CLOCK = 1'b0
 ) (
     input wire          i_clk,
     input wire          i_aresetn,
@@ -136,37 +136,37 @@ module axil_slave_props #(
         a_ar_outstanding_bounded: assert(f_rd_outstanding <= F_MAXOUT);
     end
 
-    generate if (F_OPT_ONE_AT_A_TIME) begin : g_one
-        always @(*) begin
-            m_one_aw: assume(!i_awvalid || f_awr_outstanding == 0);
-            m_one_w: assume(!i_wvalid || f_wr_outstanding == 0);
-            m_one_ar: assume(!i_arvalid || f_rd_outstanding == 0);
+
+    generate if (F_OPT_RESP_NEXT_CLOCK) begin : g_next
+        always @(*) if (i_aresetn) begin
+            a_write_answered_next_clock: assert(f_awr_outstanding == i_bvalid
+                                                && f_wr_outstanding == i_bvalid);
+            a_read_answered_next_clock: assert(f_rd_outstanding == i_rvalid);
         end
     end endgenerate
 
-    // ---- covers
-    reg [1:0] f_b_hist, f_r_hist;
-    reg f_aw_first, f_w_first;
-    initial f_b_hist = 0;
-    initial f_r_hist = 0;
+    // ---- covers (the master may present AW and W in any order; the slave may take them
+    // in one clock): a write whose AWVALID waited alone before WVALID came, and the reverse
+    reg f_b_last, f_r_last, f_aw_alone, f_w_alone;
+    initial {f_b_last, f_r_last, f_aw_alone, f_w_alone} = 4'b0000;
     always @(posedge i_clk) begin
-        f_b_hist <= {f_b_hist[0], b_hs};
-        f_r_hist <= {f_r_hist[0], r_hs};
+        f_b_last <= b_hs;
+        f_r_last <= r_hs;
+        if (!i_aresetn || b_hs) {f_aw_alone, f_w_alone} <= 2'b00;
+        else begin
+            if (i_awvalid && !i_wvalid && f_wr_outstanding == f_awr_outstanding) f_aw_alone <= 1'b1;
+            if (i_wvalid && !i_awvalid && f_wr_outstanding == f_awr_outstanding) f_w_alone <= 1'b1;
+        end
     end
-    // AW taken in an earlier clock than its W (and the reverse), for the oldest write
-    always @(*) begin
-        f_aw_first = (f_awr_outstanding > f_wr_outstanding) && w_hs;
-        f_w_first = (f_wr_outstanding > f_awr_outstanding) && aw_hs;
-    end
-    always @(posedge i_clk) if (i_aresetn) begin
+    always @(*) if (i_aresetn) begin
         c_write: cover(b_hs && i_bresp == 2'b00);
         c_read: cover(r_hs && i_rresp == 2'b00);
-        // a write (read) response in this clock and in one of the two clocks before
-        c_back_to_back_writes: cover(b_hs && (f_b_hist != 0));
-        c_back_to_back_reads: cover(r_hs && (f_r_hist != 0));
-        c_aw_before_w: cover(f_aw_first);
-        c_w_before_aw: cover(f_w_first);
-        // a read accepted while a write is between its request and its response
+        // write (read) responses taken in two consecutive clocks
+        c_back_to_back_writes: cover(b_hs && f_b_last);
+        c_back_to_back_reads: cover(r_hs && f_r_last);
+        c_aw_before_w: cover(b_hs && f_aw_alone);
+        c_w_before_aw: cover(b_hs && f_w_alone);
+        // a read taken while a write is between its request and its response
         c_read_during_write: cover(ar_hs && (aw_hs || w_hs || f_awr_outstanding > 0
                                              || f_wr_outstanding > 0));
     end

@@ -6,14 +6,21 @@
 // reset. SOURCE_IS_DUT = 1 asserts these rules (the design drives valid), 0 assumes them
 // (the environment does). The rules are AMBA AXI4-Stream (ARM IHI 0051) 2.2.1.
 //
+// stream_fifo_order: what goes in comes out, once each, in order, unchanged: the beat with
+// an arbitrary index N (free, fixed for the run) is recorded at the input, and the output's
+// beat N must equal it; at most MAX_FILL beats are inside, no output beat without an input.
+//
 // stream_core_stub: the assumptions that make free top-level inputs behave like a legal
 // stream core: a result only while an input is in flight (accepted and not yet answered),
-// at most MAX_INFLIGHT inputs in flight, results held until taken.
+// at most MAX_INFLIGHT inputs in flight, (with IDLE_READY) ready while idle; the results'
+// handshake rules are a separate stream_handshake with SOURCE_IS_DUT = 0.
 `default_nettype none
 
 module stream_handshake #(
     parameter integer WIDTH = 8,
-    parameter [0:0] SOURCE_IS_DUT = 1'b1
+    parameter [0:0] SOURCE_IS_DUT = 1'b1,
+    // 1: (asserted) valid is low in every reset clock too, not only the clock after
+    parameter [0:0] RESET_COMB = 1'b0
 ) (
     input wire             i_clk,
     input wire             i_aresetn,
@@ -38,6 +45,9 @@ module stream_handshake #(
             a_payload_stable_while_stalled: assert(i_payload == past_payload);
         end
         always @(*) if (f_past_valid && !past_resetn) a_no_valid_after_reset: assert(!i_valid);
+        if (RESET_COMB) begin : g_comb
+            always @(*) if (!i_aresetn) a_no_valid_in_reset: assert(!i_valid);
+        end
     end else begin : g_assume
         always @(*) if (held_rule) begin
             m_valid_held_until_ready: assume(i_valid);
@@ -48,7 +58,10 @@ module stream_handshake #(
 endmodule
 
 module stream_core_stub #(
-    parameter integer MAX_INFLIGHT = 1
+    parameter integer MAX_INFLIGHT = 1,
+    // 1: the core is ready whenever nothing is in flight (true of the fuzzy and Hopfield
+    // cores; a one-at-a-time bus top relies on it: its input words are not latched)
+    parameter [0:0] IDLE_READY = 1'b0
 ) (
     input wire i_clk,
     input wire i_aresetn,
@@ -65,6 +78,56 @@ module stream_core_stub #(
     always @(*) begin
         m_result_only_in_flight: assume(!i_m_valid || inflight != 0);
         m_inflight_bounded: assume(inflight < MAX_INFLIGHT || !i_s_ready);
+        if (IDLE_READY && i_aresetn && inflight == 0) m_ready_when_idle: assume(i_s_ready);
+    end
+endmodule
+
+module stream_fifo_order #(
+    parameter integer WIDTH = 8,
+    parameter integer MAX_FILL = 2  // at most 14
+) (
+    input wire             i_clk,
+    input wire             i_aresetn,
+    input wire             i_in_valid,
+    input wire             i_in_ready,
+    input wire [WIDTH-1:0] i_in_payload,
+    input wire             i_out_valid,
+    input wire             i_out_ready,
+    input wire [WIDTH-1:0] i_out_payload
+);
+    reg [3:0] in_count, out_count;
+    wire take_in = i_in_valid && i_in_ready && i_aresetn;
+    wire take_out = i_out_valid && i_out_ready && i_aresetn;
+    wire [3:0] fill = in_count - out_count;
+    initial {in_count, out_count} = 8'h00;
+    always @(posedge i_clk)
+        if (!i_aresetn) {in_count, out_count} <= 8'h00;
+        else begin
+            in_count <= in_count + take_in;
+            out_count <= out_count + take_out;
+        end
+    // the beat of an arbitrary index (the solver picks it): its payload at the input, and
+    // at the output the beat of the same index must carry it; as the index is free, this
+    // holds for every beat (one slot instead of a scoreboard: BMC stays fast)
+    (* anyconst *) reg [3:0] f_index;
+    reg [WIDTH-1:0] f_payload;
+    reg f_have;
+    initial f_have = 1'b0;
+    always @(posedge i_clk)
+        if (!i_aresetn) f_have <= 1'b0;
+        else if (take_in && in_count == f_index) begin
+            f_have <= 1'b1;
+            f_payload <= i_in_payload;
+        end
+    always @(*) if (i_aresetn) begin
+        a_fill_bounded: assert(fill <= MAX_FILL);
+        if (i_out_valid) a_no_output_without_input: assert(fill != 0);
+        if (i_out_valid && out_count == f_index)
+            a_output_in_order_unchanged: assert(f_have && i_out_payload == f_payload);
+    end
+    always @(*) if (i_aresetn) begin
+        c_full: cover(fill == MAX_FILL);
+        c_through: cover(take_out && out_count == 3);
     end
 endmodule
 `default_nettype wire

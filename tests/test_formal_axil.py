@@ -1,0 +1,119 @@
+# SPDX-License-Identifier: MIT
+"""Formal proofs of the AXI4-Lite bus logic (sim.formal_axil) on the register map of the
+paper's wavg core: the register file proven by k-induction, its covers reached, the fuzzy
+bus top (core cut away) checked, and each of issue 14's three defects, planted back into the
+register file, failing its task with the property that names it."""
+
+from __future__ import annotations
+
+import pytest
+
+from hw.regmap import fuzzy_register_map
+from sim.formal import run_task
+from sim.formal_axil import regfile_tasks
+
+pytestmark = pytest.mark.xdist_group("formal")
+
+
+@pytest.fixture(scope="module")
+def paper_wavg():
+    from golden.fixed import build_constants, load_fixed_config
+    from golden.spec_loader import load_spec
+
+    spec = load_spec("paper")
+    c = build_constants(spec, load_fixed_config("golden/configs/paper-q-wavg.toml", spec))
+    rmap = fuzzy_register_map(
+        c,
+        core="octofuzz_paper_q_wavg",
+        spec_sha256="ab" * 32,
+        config_sha256="cd" * 32,
+        latency=5,
+        ii=1,
+    )
+    return c, rmap
+
+
+def _run(task, tmp_path):
+    result = run_task(task, workdir=tmp_path)
+    print(result.summary())
+    return result
+
+
+@pytest.mark.parametrize("kind", ["protocol", "regs"])
+def test_register_file_is_proven(paper_wavg, kind, tmp_path):
+    _c, rmap = paper_wavg
+    result = _run(regfile_tasks(rmap)[kind], tmp_path)
+    assert result.mode == "prove"
+    assert result.status == "PASS", result.summary()
+
+
+COVERS = {
+    "c_write",
+    "c_read",
+    "c_back_to_back_writes",
+    "c_back_to_back_reads",
+    "c_aw_before_w",
+    "c_w_before_aw",
+    "c_read_during_write",
+}
+
+
+def test_register_file_covers_are_reached(paper_wavg, tmp_path):
+    _c, rmap = paper_wavg
+    result = _run(regfile_tasks(rmap)["cover"], tmp_path)
+    assert result.status == "PASS", result.summary()
+    assert {h.name.rsplit(".", 1)[-1] for h in result.reached} == COVERS
+    assert all(h.step is not None and h.step <= 8 for h in result.reached)
+
+
+# each planted defect and the properties that describe it; its task must fail on one of them
+DECODE = {
+    # a field model reads or writes its word through a byte address other than the offset
+    "a_rw_port_holds_written_bytes",
+    "a_rw_reads_written_bytes",
+    "a_ro_constant",
+    "a_ro_reads_hardware_value",
+    "a_w1s_pulse_after_write",
+    "a_event_w1c_clears",
+    "a_event_reads_flag",
+    "a_reserved_bits_read_zero",
+}
+PLANTED = [
+    ("byte_address", "regs", DECODE),
+    ("clear_wins", "regs", {"a_event_set_never_lost"}),
+    ("late_reset", "protocol", {"a_no_bvalid_in_reset", "a_no_rvalid_in_reset"}),
+]
+
+
+@pytest.mark.parametrize(("plant", "kind", "names"), PLANTED, ids=[p[0] for p in PLANTED])
+def test_each_planted_defect_fails_its_task(paper_wavg, plant, kind, names, tmp_path):
+    _c, rmap = paper_wavg
+    result = _run(regfile_tasks(rmap, plant=frozenset({plant}))[kind], tmp_path)
+    assert result.status == "FAIL", result.summary()
+    assert result.failed_names() and result.failed_names() <= names, result.summary()
+    assert result.trace is not None and result.trace.is_file()
+
+
+def _top_tasks(c, rmap):
+    from hw.axil import AxiLiteFuzzy
+    from sim.formal_axil import top_tasks
+
+    return top_tasks(c, rmap, make_bus=lambda stub: AxiLiteFuzzy(core=stub, regmap=rmap), latency=5)
+
+
+def test_fuzzy_bus_top_keeps_the_bus_and_stream_rules(paper_wavg, tmp_path):
+    c, rmap = paper_wavg
+    result = _run(_top_tasks(c, rmap)["protocol"], tmp_path)
+    assert (result.mode, result.status) == ("bmc", "PASS"), result.summary()
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="hw/axil.py: a START written in the clock the core's result arrives (BUSY still "
+    "reads 1, so documented as ignored) is acted on a clock later, when BUSY has dropped: it "
+    "starts a new inference and clears the DONE just set (a_irq_on_done / a_done_never_lost)",
+)
+def test_fuzzy_bus_top_register_model(paper_wavg, tmp_path):
+    c, rmap = paper_wavg
+    result = _run(_top_tasks(c, rmap)["regs"], tmp_path)
+    assert result.status == "PASS", result.summary()
