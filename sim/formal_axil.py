@@ -429,8 +429,8 @@ def regfile_tasks(
     rmap: RegisterMap, *, plant: frozenset[str] = frozenset(), prefix: str = "regfile"
 ) -> dict[str, FormalTask]:
     """Tasks of the register file of ``rmap`` (with the defects ``plant`` put back):
-    ``protocol`` and ``regs`` (k-induction: closes at k = 2 and k = 3, depths 4 and 6 leave
-    room), ``cover`` (every cover within 8 clocks; they need 4)."""
+    ``protocol`` and ``regs`` (k-induction; measured to close at depths 3 and 5, depths 4
+    and 6 leave room), ``cover`` (every cover within 8 clocks; they need 4)."""
     from hw.axil_regfile import AxiLiteRegisterFile
 
     def dut():
