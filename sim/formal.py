@@ -105,6 +105,10 @@ class PropertyHit:
 
 @dataclass(frozen=True)
 class FormalResult:
+    """What sby said: ``status``, the failed assertions (and, for covers, what was reached
+    and what not), the first trace (counterexample or cover VCD) and the run folder, which
+    is kept."""
+
     task: str
     mode: str
     status: str  # PASS, FAIL, UNKNOWN, ERROR, TIMEOUT
