@@ -108,10 +108,15 @@ class AxiLiteStreamTop(wiring.Component):
         glue = Module()  # reset by aresetn like the core
         pending = Signal()
         busy = Signal()
+        busy_at_write = Signal()  # BUSY as software read it in the clock of the START write
         start = Signal()
         result = Signal()
+        # The START pulse comes a clock after its write: gate it with BUSY of that write clock
+        # too, or a START written as the result arrives (BUSY still 1: ignored, as documented)
+        # would start a new inference and clear the DONE just set (found by docs/formal.md).
+        glue.d.sync += busy_at_write.eq(busy)
         glue.d.comb += [
-            start.eq(self._port("CTRL", "START") & ~busy),
+            start.eq(self._port("CTRL", "START") & ~busy & ~busy_at_write),
             in_valid.eq(pending),
             out_ready.eq(1),
             result.eq(out_valid),

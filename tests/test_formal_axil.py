@@ -107,12 +107,6 @@ def test_fuzzy_bus_top_keeps_the_bus_and_stream_rules(paper_wavg, tmp_path):
     assert (result.mode, result.status) == ("bmc", "PASS"), result.summary()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="hw/axil.py: a START written in the clock the core's result arrives (BUSY still "
-    "reads 1, so documented as ignored) is acted on a clock later, when BUSY has dropped: it "
-    "starts a new inference and clears the DONE just set (a_irq_on_done / a_done_never_lost)",
-)
 def test_fuzzy_bus_top_register_model(paper_wavg, tmp_path):
     c, rmap = paper_wavg
     result = _run(_top_tasks(c, rmap)["regs"], tmp_path)
