@@ -57,10 +57,12 @@ ROAD_SURFACES = ("asphalt", "concrete")
 
 @dataclass(frozen=True)
 class CurbScene:
-    """One generated photograph: uint8 BGR ``image`` and its ``label`` (a JSON-able dict)."""
+    """One generated photograph: uint8 BGR ``image`` and its ``label`` (a JSON-able dict);
+    ``jpeg`` = the encoded file when the camera wrote a JPEG (``image`` is its decoding)."""
 
     image: np.ndarray
     label: dict
+    jpeg: bytes | None = None
 
 
 def _smooth_noise(rng, shape, sigma_px):
@@ -308,9 +310,16 @@ def draw_curb_scene(
 
 
 def generate_dataset(
-    out_dir: str | Path, *, count: int, seed: int, width: int = 640, height: int = 360
+    out_dir: str | Path,
+    *,
+    count: int,
+    seed: int,
+    width: int = 640,
+    height: int = 360,
+    realistic: bool = False,
 ) -> Path:
-    """Write ``count`` images ``curb_NNNN.png`` and ``labels.json`` into ``out_dir``."""
+    """Write ``count`` images ``curb_NNNN.png`` (``.jpg`` where the realistic camera wrote a
+    JPEG) and ``labels.json`` into ``out_dir``."""
     if count < 1:
         raise UserError(f"--count {count}: must be at least 1")
     if width < 160 or height < 90:
@@ -318,14 +327,26 @@ def generate_dataset(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     images = []
+    if realistic:
+        from golden.vision.realistic import REALISTIC_VERSION, draw_realistic_scene
     for i in range(count):
-        scene = draw_curb_scene(seed, i, width, height)
-        name = f"curb_{i:04d}.png"
-        write_png(out / name, scene.image)
+        if realistic:
+            scene = draw_realistic_scene(seed, i, width, height)
+        else:
+            scene = draw_curb_scene(seed, i, width, height)
+        if scene.jpeg is not None:
+            name = f"curb_{i:04d}.jpg"
+            tmp = out / (name + ".tmp")
+            tmp.write_bytes(scene.jpeg)
+            tmp.replace(out / name)
+        else:
+            name = f"curb_{i:04d}.png"
+            write_png(out / name, scene.image)
         images.append({"image": name, **scene.label})
     labels = {
-        "generator": "octofuzz dataset curb",
-        "version": GENERATOR_VERSION,
+        "generator": "octofuzz dataset curb" + (" --realistic" if realistic else ""),
+        "version": REALISTIC_VERSION if realistic else GENERATOR_VERSION,
+        "realistic": realistic,
         "seed": seed,
         "count": count,
         "width": width,
@@ -339,8 +360,54 @@ def generate_dataset(
     return path
 
 
+COLOURS = ("white", "black")
+_COORDS = ("x0", "x1", "y0", "y1")
+
+
+def _number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
+
+
+def _check_point(path, where, v):
+    if not (isinstance(v, list) and len(v) == 2 and all(_number(c) for c in v)):
+        raise UserError(f"{path}: {where}: must be [x, y] (two numbers)")
+    if v[0] < 0 or v[1] < 0:
+        raise UserError(f"{path}: {where}: negative coordinate {v} (image pixels start at 0)")
+
+
+def _check_block(path, where: str, b, *, scored: bool) -> None:
+    """One label block: colour known, coordinates numbers >= 0."""
+    if not isinstance(b, dict):
+        raise UserError(f"{path}: {where}: must be an object")
+    if scored:
+        if b.get("colour") not in COLOURS:
+            raise UserError(
+                f"{path}: {where}.colour: {b.get('colour')!r} is not one of {', '.join(COLOURS)}"
+            )
+        for key in ("class", "action", "erased"):
+            if key not in b:
+                raise UserError(f"{path}: {where}.{key}: missing")
+    for key in _COORDS:
+        if key in b:
+            if not _number(b[key]):
+                raise UserError(f"{path}: {where}.{key}: must be a number")
+            if b[key] < 0:
+                raise UserError(f"{path}: {where}.{key}: negative coordinate {b[key]}")
+    if "center" in b:
+        _check_point(path, f"{where}.center", b["center"])
+    if "polygon" in b:
+        poly = b["polygon"]
+        if not isinstance(poly, list) or len(poly) < 3:
+            raise UserError(f"{path}: {where}.polygon: must be a list of at least 3 points")
+        for k, v in enumerate(poly):
+            _check_point(path, f"{where}.polygon[{k}]", v)
+    if scored and not (("x0" in b and "x1" in b) or ("center" in b and "polygon" in b)):
+        raise UserError(f"{path}: {where}: needs x0/x1 or center/polygon")
+
+
 def load_labels(data_dir: str | Path) -> dict:
-    """``labels.json`` of a generated set; UserError if missing or malformed."""
+    """``labels.json`` of a generated set; UserError naming the field if missing or malformed
+    (an unknown colour, a negative or non-numeric coordinate, a missing key)."""
     path = Path(data_dir) / "labels.json"
     if not path.is_file():
         raise UserError(f"{path}: no such file (make one with `octofuzz dataset curb`)")
@@ -353,4 +420,16 @@ def load_labels(data_dir: str | Path) -> dict:
     for k, entry in enumerate(labels["images"]):
         if not isinstance(entry, dict) or "image" not in entry or "blocks" not in entry:
             raise UserError(f"{path}: images[{k}]: needs 'image' and 'blocks'")
+        if not isinstance(entry["image"], str) or "/" in entry["image"] or entry["image"] in (
+            "",
+            ".",
+            "..",
+        ):
+            raise UserError(f"{path}: images[{k}].image: must be a file name in the set's folder")
+        for key in ("blocks", "border_blocks"):
+            blocks = entry.get(key, [])
+            if not isinstance(blocks, list):
+                raise UserError(f"{path}: images[{k}].{key}: must be a list")
+            for j, b in enumerate(blocks):
+                _check_block(path, f"images[{k}].{key}[{j}]", b, scored=key == "blocks")
     return labels

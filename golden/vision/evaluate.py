@@ -1,9 +1,13 @@
 # SPDX-License-Identifier: MIT
 """Accuracy of the front-end against a labelled set (the paper's 99 % / 97 % figures).
 
-Predicted blocks are matched one-to-one to true blocks by the overlap of their
-column ranges (intersection over union >= ``MATCH_IOU``, best first). Measures,
-per method:
+Predicted blocks are matched one-to-one to true blocks. With polygons on both sides
+(the realistic set, :mod:`~golden.vision.realistic`): a pair matches when each block's
+``center`` lies inside the other's ``polygon``, nearest centres first; a prediction whose
+centre lies in one of the label's ``border_blocks`` (less than 70 % visible, not
+scored) is neither matched nor spurious. Without polygons (the horizontal set): by the
+overlap of their column ranges (intersection over union >= ``MATCH_IOU``, best first).
+Measures, per method:
 
 - ``intact_first_iteration``: share of the *intact patterns* -- runs of three
   consecutive true blocks all intact -- whose three blocks were found as three
@@ -24,6 +28,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import cv2
+import numpy as np
+
 __all__ = ["MATCH_IOU", "ImageScore", "MethodScore", "match_blocks", "score_image"]
 
 MATCH_IOU = 0.5
@@ -38,15 +45,38 @@ def _iou(a: dict, b: dict) -> float:
     return inter / union
 
 
+def inside(point, polygon) -> bool:
+    """Whether ``point`` [x, y] lies inside (or on) ``polygon`` [[x, y], ...]."""
+    poly = np.asarray(polygon, dtype=np.float32).reshape(-1, 1, 2)
+    return cv2.pointPolygonTest(poly, (float(point[0]), float(point[1])), False) >= 0
+
+
+def _polygon_pairs(truth, pred):
+    """(-distance, i, j) for every mutually containing pair (larger = better)."""
+    out = []
+    for i, t in enumerate(truth):
+        for j, p in enumerate(pred):
+            if inside(p["center"], t["polygon"]) and inside(t["center"], p["polygon"]):
+                d = float(np.hypot(*(np.subtract(t["center"], p["center"]))))
+                out.append((-d, i, j))
+    return out
+
+
 def match_blocks(truth: list[dict], pred: list[dict]) -> dict[int, int]:
-    """One-to-one map true block position -> predicted block position (IoU >= MATCH_IOU)."""
-    pairs = sorted(
-        ((_iou(t, p), i, j) for i, t in enumerate(truth) for j, p in enumerate(pred)),
-        reverse=True,
-    )
+    """One-to-one map true block position -> predicted block position (module docstring)."""
+    polygons = all("polygon" in b for b in (*truth, *pred)) and truth and pred
+    if polygons:
+        pairs = sorted(_polygon_pairs(truth, pred), reverse=True)
+        limit = -np.inf
+    else:
+        pairs = sorted(
+            ((_iou(t, p), i, j) for i, t in enumerate(truth) for j, p in enumerate(pred)),
+            reverse=True,
+        )
+        limit = MATCH_IOU
     used_t, used_p, out = set(), set(), {}
     for iou, i, j in pairs:
-        if iou < MATCH_IOU:
+        if iou < limit:
             break
         if i in used_t or j in used_p:
             continue
@@ -83,7 +113,14 @@ def score_image(label: dict, result: dict) -> ImageScore:
     triples = {t["start"]: t for t in result.get("triples", [])}
     match = match_blocks(truth, pred)
     s = ImageScore(label["image"])
-    s.spurious = len(pred) - len(match)
+    matched = set(match.values())
+    border = label.get("border_blocks", [])
+    s.spurious = sum(
+        1
+        for j, p in enumerate(pred)
+        if j not in matched
+        and not ("center" in p and any(inside(p["center"], b["polygon"]) for b in border))
+    )
     if s.spurious:
         s.errors.append(f"{s.spurious} spurious block(s)")
     for i, t in enumerate(truth):

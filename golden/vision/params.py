@@ -36,6 +36,16 @@ class VisionParams:
         ``mexhat_sigmas_px`` [(1.5, 3, 6)]: dyadic scales, each computed at the
         full working resolution (no decimation); scale-normalised responses
         ``-sigma^2 * LoG`` combined as the root mean square over scales.
+    Kerb axis (any orientation, :mod:`~golden.vision.orient`)
+        ``orient`` [True]: search the axis angle and rectify a strip along it (False =
+        the kerb is taken as running left to right across the whole image);
+        ``orient_search_width`` [192] columns of the reduced prepared image searched;
+        ``orient_coarse_deg`` [15]: first angle step over [0, 180), refined twice
+        by a third (2 steps each side); ``orient_min_run`` [0.3]: rows of the rotated image shorter than this
+        share of its smaller side are not scored; ``strip_aspect`` [0.5625]: strip
+        height / length (the strip is resampled to ``work_width`` columns);
+        ``strip_poly_degree`` [1]: degree of the band's centre line in the strip (a
+        straight kerb stays straight under perspective; replaces ``band_poly_degree``).
     Curb band
         ``band_window_frac`` [0.25]: width of the horizontal window (fraction of the
         image width) over which the local standard deviation of the prepared
@@ -86,6 +96,13 @@ class VisionParams:
     pca_samples: int = 20000
     pca_seed: int = 0
     mexhat_sigmas_px: tuple[float, ...] = (1.5, 3.0, 6.0)
+    orient: bool = True
+    orient_search_width: int = 192
+    orient_coarse_deg: float = 15.0
+    orient_min_run: float = 0.3
+    strip_aspect: float = 0.5625
+    strip_poly_degree: int = 1
+    strip_band_cue: str = "grey"
     band_window_frac: float = 0.25
     band_level: float = 0.5
     band_columns: int = 48

@@ -1,9 +1,14 @@
 # SPDX-License-Identifier: MIT
-"""The whole front-end: image -> prepared image -> band -> blocks -> ternary -> decisions.
+"""The whole front-end: image -> prepared image -> kerb axis -> rectified strip -> band
+-> blocks -> ternary -> decisions.
 
 :func:`analyse_image` returns a :class:`VisionResult`; :meth:`VisionResult.to_json`
-is the JSON printed by ``octofuzz vision`` (blocks numbered left to right,
-columns and rows in pixels of the *input* image, ``x1`` exclusive).
+is the JSON printed by ``octofuzz vision``: blocks numbered along the kerb axis, each
+with ``center`` [x, y] and ``polygon`` (4 corners [x, y]) in pixels of the *input*
+image, plus ``x0`` / ``x1`` (where the block's limits cross the band's centre line,
+columns, x1 exclusive) and ``y0`` / ``y1`` (the band's top and bottom rows at the
+block's centre): for a kerb running left to right these are the block's columns and
+rows. ``angle_deg`` is the kerb axis in [0, 180) degrees (image coordinates, y down).
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ import numpy as np
 from golden.vision.band import Band, band_lighting, locate_band, sample_band
 from golden.vision.decide import TripleRecall, decide_blocks
 from golden.vision.image_io import to_gray
+from golden.vision.orient import Strip, find_axis, identity_strip, rectify
 from golden.vision.params import DEFAULT_PARAMS, METHODS, VisionParams
 from golden.vision.prepare import prepare
 from golden.vision.segment import find_limits, normalise_band, ternary_value
@@ -30,12 +36,17 @@ class VisionResult:
     method: str
     width: int
     height: int
-    scale: float  # input pixels per working pixel
-    band: Band  # in working pixels
+    scale: tuple[float, float]  # input pixels per working pixel (x, y)
+    strip: Strip  # the rectified strip along the kerb, in working pixels
+    band: Band  # in strip pixels
     block_width_px: float  # in input pixels
     blocks: list[dict]
     triples: list[TripleRecall]
-    prepared: np.ndarray = field(repr=False)  # working resolution, float32 [0, 1]
+    prepared: np.ndarray = field(repr=False)  # rectified strip, float32 [0, 1]
+
+    def to_input(self, pts) -> np.ndarray:
+        """Strip pixels (n, 2) -> input-image pixels (n, 2)."""
+        return self.strip.to_image(pts) * np.asarray(self.scale)[None, :]
 
     def to_json(self, image: str) -> dict:
         return {
@@ -43,6 +54,7 @@ class VisionResult:
             "method": self.method,
             "width": self.width,
             "height": self.height,
+            "angle_deg": round(self.strip.angle_deg % 180.0, 2),
             "block_width_px": round(self.block_width_px, 2),
             "blocks": self.blocks,
             "triples": [
@@ -79,8 +91,16 @@ def analyse_image(
     gray = working_image(gray_full, params)
     sx = width / gray.shape[1]
     sy = height / gray.shape[0]
-    prepared = prepare(gray, method, params)
-    band = locate_band(prepared, params, gray)
+    prepared_full = prepare(gray, method, params)
+    band_params = params
+    if params.orient:
+        strip = find_axis(gray, params)
+        gray, prepared = rectify(gray, strip), rectify(prepared_full, strip, fill=0.0)
+        band_params = params.with_(band_poly_degree=params.strip_poly_degree)
+    else:
+        strip, prepared = identity_strip(gray.shape), prepared_full
+    cue = gray if params.orient and params.strip_band_cue == "grey" else prepared
+    band = locate_band(cue, band_params, gray)
     rows = max(
         8, int(round(2 * params.band_inner * float(np.mean(band.half(np.arange(gray.shape[1]))))))
     )
@@ -104,21 +124,42 @@ def analyse_image(
         classes, spec=params.hopfield_spec, mode=params.hopfield_mode
     )
 
+    scale = (sx, sy)
+    bounds = np.array([width, height], dtype=np.float64)
     blocks = []
     for i, ((a, b), c, d) in enumerate(
         zip(zip(limits[:-1], limits[1:], strict=True), classes, decisions, strict=True)
     ):
         xc = 0.5 * (a + b - 1)
+        strip_pts = [
+            (xc, float(band.centre(xc))),  # centre
+            (a, float(band.top(a))),  # polygon
+            (b, float(band.top(b))),
+            (b, float(band.bottom(b))),
+            (a, float(band.bottom(a))),
+            (a, float(band.centre(a))),  # limits on the centre line
+            (b, float(band.centre(b))),
+            (xc, float(band.top(xc))),  # top and bottom at the centre
+            (xc, float(band.bottom(xc))),
+        ]
+        pts = strip.to_image(strip_pts) * np.asarray(scale)[None, :]
+        inside = np.clip(pts, 0.0, bounds[None, :])
+        xs_lim = sorted((pts[5, 0], pts[6, 0]))
+        ys_band = sorted((pts[7, 1], pts[8, 1]))
         blocks.append(
             {
                 "index": i,
-                "x0": int(round(a * sx)),
-                "x1": int(round(b * sx)),
-                "y0": int(round(float(band.top(xc)) * sy)),
-                "y1": int(round(float(band.bottom(xc)) * sy)),
+                "x0": int(round(xs_lim[0])),
+                "x1": int(round(xs_lim[1])),
+                "y0": int(round(ys_band[0])),
+                "y1": int(round(ys_band[1])),
+                "center": [round(float(v), 1) for v in inside[0]],
+                "polygon": [[round(float(x), 1), round(float(y), 1)] for x, y in inside[1:5]],
                 "class": int(c),
                 "action": d.action,
                 "iterations": int(d.iterations),
             }
         )
-    return VisionResult(method, width, height, sx, band, bw * sx, blocks, triples, prepared)
+    return VisionResult(
+        method, width, height, scale, strip, band, bw * sx * strip.step, blocks, triples, prepared
+    )
