@@ -50,8 +50,10 @@ report: $(STAMP)
 report-closed-loop: $(STAMP)
 	$(OCTO) report closed-loop --out build/reports/closed-loop
 
-## make report-vision: a 106-image synthetic curb set and both front-ends' accuracy beside the paper's 99 % / 97 %
+## make report-vision: a 200-image realistic kerb set (seed 2; tuned on seed 11) and the 106-image horizontal set (seed 1), both front-ends' accuracy per condition, the worst cases annotated
 report-vision: $(STAMP)
+	$(OCTO) dataset curb --realistic --count 200 --seed 2 --out build/datasets/kerb-real-s2
+	$(OCTO) report vision --data build/datasets/kerb-real-s2 --failures 12
 	$(OCTO) dataset curb --count 106 --seed 1 --out build/datasets/curb-s1
 	$(OCTO) report vision --data build/datasets/curb-s1
 

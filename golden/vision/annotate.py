@@ -31,7 +31,9 @@ def _text(img, s, org, scale, colour, thick):
 def _poly(b: dict) -> np.ndarray:
     if "polygon" in b:
         return np.asarray(b["polygon"], dtype=np.float64)
-    return np.array([[b["x0"], b["y0"]], [b["x1"], b["y0"]], [b["x1"], b["y1"]], [b["x0"], b["y1"]]])
+    return np.array(
+        [[b["x0"], b["y0"]], [b["x1"], b["y0"]], [b["x1"], b["y1"]], [b["x0"], b["y1"]]]
+    )
 
 
 def annotate(image_bgr: np.ndarray, result: VisionResult, truth: list[dict] | None = None):

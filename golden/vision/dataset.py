@@ -420,10 +420,15 @@ def load_labels(data_dir: str | Path) -> dict:
     for k, entry in enumerate(labels["images"]):
         if not isinstance(entry, dict) or "image" not in entry or "blocks" not in entry:
             raise UserError(f"{path}: images[{k}]: needs 'image' and 'blocks'")
-        if not isinstance(entry["image"], str) or "/" in entry["image"] or entry["image"] in (
-            "",
-            ".",
-            "..",
+        if (
+            not isinstance(entry["image"], str)
+            or "/" in entry["image"]
+            or entry["image"]
+            in (
+                "",
+                ".",
+                "..",
+            )
         ):
             raise UserError(f"{path}: images[{k}].image: must be a file name in the set's folder")
         for key in ("blocks", "border_blocks"):

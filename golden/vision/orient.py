@@ -35,7 +35,8 @@ __all__ = ["Strip", "axis_score", "find_axis", "rectify", "identity_strip"]
 
 @dataclass(frozen=True)
 class Strip:
-    """Rectangle along the kerb axis in working-image pixels.
+    """Rectangle along the kerb axis in working-image pixels (``angle_deg`` in (-90, 90]:
+    the strip runs left to right, or top to bottom when vertical).
 
     Strip pixel ``(x, y)`` (``width`` x ``height`` pixels, ``step`` working pixels each)
     is the working-image point ``origin + step * (x * axis + y * normal)`` with
@@ -143,6 +144,8 @@ def _strip_along(angle, point, half, shape, params: VisionParams) -> Strip:
     """Strip of ``work_width`` columns along the axis through ``point``, over the part of
     the line whose band (``half`` working pixels each side) lies in the image."""
     h, w = shape
+    if angle > 90.0:  # run left to right (top to bottom when vertical): blocks numbered so
+        angle -= 180.0
     a = np.deg2rad(angle)
     ax, ay = np.cos(a), np.sin(a)
     nx, ny = -ay, ax

@@ -39,13 +39,18 @@ class VisionParams:
     Kerb axis (any orientation, :mod:`~golden.vision.orient`)
         ``orient`` [True]: search the axis angle and rectify a strip along it (False =
         the kerb is taken as running left to right across the whole image);
-        ``orient_search_width`` [192] columns of the reduced prepared image searched;
+        ``orient_search_width`` [192] columns of the reduced grey image searched;
         ``orient_coarse_deg`` [15]: first angle step over [0, 180), refined twice
-        by a third (2 steps each side); ``orient_min_run`` [0.3]: rows of the rotated image shorter than this
-        share of its smaller side are not scored; ``strip_aspect`` [0.5625]: strip
-        height / length (the strip is resampled to ``work_width`` columns);
+        by a third (2 steps each side); ``orient_min_run`` [0.3]: rows of the
+        rotated image shorter than this share of its smaller side are not scored;
+        ``strip_aspect`` [0.5625]: strip height / length (the strip is resampled to
+        ``work_width`` columns);
         ``strip_poly_degree`` [1]: degree of the band's centre line in the strip (a
-        straight kerb stays straight under perspective; replaces ``band_poly_degree``).
+        straight kerb stays straight under perspective; replaces ``band_poly_degree``);
+        ``strip_band_cue`` ["grey"]: the band is found in the strip on the local
+        standard deviation along x of the grey image ("grey": high on both faces of the
+        kerb, whose paint alternates) or of the prepared image ("prepared", as without
+        ``orient``).
     Curb band
         ``band_window_frac`` [0.25]: width of the horizontal window (fraction of the
         image width) over which the local standard deviation of the prepared

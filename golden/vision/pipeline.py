@@ -44,6 +44,20 @@ class VisionResult:
     triples: list[TripleRecall]
     prepared: np.ndarray = field(repr=False)  # rectified strip, float32 [0, 1]
 
+    @property
+    def angle_deg(self) -> float:
+        """Kerb axis in the input image, [0, 180) degrees: the strip's angle plus the tilt
+        of the band's fitted centre line in the strip (at its middle), in input pixels."""
+        xm = 0.5 * self.strip.width
+        ends = self.to_input(
+            [
+                (xm - 1.0, float(self.band.centre(xm - 1.0))),
+                (xm + 1.0, float(self.band.centre(xm + 1.0))),
+            ]
+        )
+        d = ends[1] - ends[0]
+        return float(np.degrees(np.arctan2(d[1], d[0]))) % 180.0
+
     def to_input(self, pts) -> np.ndarray:
         """Strip pixels (n, 2) -> input-image pixels (n, 2)."""
         return self.strip.to_image(pts) * np.asarray(self.scale)[None, :]
@@ -54,7 +68,7 @@ class VisionResult:
             "method": self.method,
             "width": self.width,
             "height": self.height,
-            "angle_deg": round(self.strip.angle_deg % 180.0, 2),
+            "angle_deg": round(self.angle_deg, 2),
             "block_width_px": round(self.block_width_px, 2),
             "blocks": self.blocks,
             "triples": [
@@ -71,12 +85,13 @@ class VisionResult:
 
 
 def working_image(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.ndarray:
-    """The grey image reduced to ``work_width`` columns (area averaging), or as is."""
+    """The grey image with its longer side reduced to ``work_width`` pixels (area
+    averaging), or as is."""
     h, w = gray.shape
-    if params.work_width and w > params.work_width:
-        new_w = params.work_width
-        new_h = max(16, int(round(h * new_w / w)))
-        return cv2.resize(gray, (new_w, new_h), interpolation=cv2.INTER_AREA)
+    if params.work_width and max(h, w) > params.work_width:
+        f = params.work_width / max(h, w)
+        size = (max(16, int(round(w * f))), max(16, int(round(h * f))))
+        return cv2.resize(gray, size, interpolation=cv2.INTER_AREA)
     return gray
 
 

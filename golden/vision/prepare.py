@@ -25,9 +25,10 @@ from golden.vision.params import DEFAULT_PARAMS, VisionParams
 __all__ = ["gabor_pca", "mexican_hat", "prepare", "length_scale"]
 
 
-def length_scale(width_px: int) -> float:
-    """Factor applied to every length parameter (the defaults are for 640 columns)."""
-    return width_px / 640.0
+def length_scale(size_px: int) -> float:
+    """Factor applied to every length parameter (the defaults are for an image whose longer
+    side is 640 pixels)."""
+    return size_px / 640.0
 
 
 def _unit_range(image: np.ndarray) -> np.ndarray:
@@ -39,7 +40,7 @@ def _unit_range(image: np.ndarray) -> np.ndarray:
 
 def gabor_features(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.ndarray:
     """Gabor local energies, float32 (h, w, n_wavelengths * n_orientations)."""
-    scale = length_scale(gray.shape[1])
+    scale = length_scale(max(gray.shape))
     feats = []
     for wavelength in params.gabor_wavelengths_px:
         lam = max(wavelength * scale, 2.5)
@@ -92,7 +93,7 @@ def _gaussian_1d(sigma: float, order: int) -> np.ndarray:
 
 def mexican_hat(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.ndarray:
     """Figure 7-c: RMS over scales of the undecimated Mexican-hat transform."""
-    scale = length_scale(gray.shape[1])
+    scale = length_scale(max(gray.shape))
     acc = np.zeros(gray.shape, dtype=np.float32)
     sigmas = params.mexhat_sigmas_px
     for s in sigmas:

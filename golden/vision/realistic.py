@@ -70,7 +70,9 @@ def _surface(rng, kind: str, h: int, w: int, scale: float) -> np.ndarray:
         odd = (np.floor(yy / p) % 2) * 0.5 * p
         gaps = ((xx + odd) % (2 * p) < max(1.0, 1.5 * scale)) | (yy % p < max(1.0, 1.5 * scale))
         g = g - 0.18 * gaps
-        tint = np.array([0.8, 0.9, 1.1], np.float32) if rng.random() < 0.5 else np.ones(3, np.float32)
+        tint = (
+            np.array([0.8, 0.9, 1.1], np.float32) if rng.random() < 0.5 else np.ones(3, np.float32)
+        )
     else:  # grass
         clumps = _smooth_noise(rng, (h, w), 3 * scale)
         g = rng.uniform(0.32, 0.5) + 0.08 * fine + 0.06 * clumps + 0.04 * blot
@@ -83,7 +85,6 @@ def _homography(rng, w: int, h: int, band: float, span: float):
     angle = float(rng.uniform(0.0, 180.0))
     k = rng.uniform(-0.3, 0.3) / span  # foreshortening per pixel along u
     shear = float(np.tan(np.deg2rad(rng.uniform(-12, 12))))
-    scale = 1.0
     p = np.array([[1.0, shear, 0.0], [0.0, 1.0, 0.0], [k, 0.0, 1.0]])
     a = np.deg2rad(angle)
     r = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
@@ -138,7 +139,9 @@ def _objects(rng, canvas, v_of_row, half_band, scale):
             "leaf": np.array([0.1, rng.uniform(0.3, 0.5), rng.uniform(0.4, 0.6)]),
             "stone": rng.uniform(0.3, 0.7) * np.ones(3),
             "grate": np.array([0.08, 0.08, 0.1]),
-            "bottle": np.array([rng.uniform(0.2, 0.9), rng.uniform(0.2, 0.9), rng.uniform(0.2, 0.9)]),
+            "bottle": np.array(
+                [rng.uniform(0.2, 0.9), rng.uniform(0.2, 0.9), rng.uniform(0.2, 0.9)]
+            ),
         }[kind]
         ax = (int(size * rng.uniform(0.4, 1.0) / 2), int(size * rng.uniform(0.3, 0.6) / 2))
         mask = np.zeros((hc, wc), np.uint8)
@@ -212,7 +215,6 @@ def draw_realistic_scene(
     wc, hc = int(u1 - u0), int(v1 - v0)
     if wc * hc > 40 * w * h:  # extreme foreshortening: never with the drawn ranges
         raise RuntimeError("kerb canvas too large")
-    us = u0 + np.arange(wc, dtype=np.float64)
     vs = v0 + np.arange(hc, dtype=np.float64)
     half = band / 2
 
@@ -270,7 +272,6 @@ def draw_realistic_scene(
             worn = _mask_with_fraction(rng, nb, cb - ca, wear, 4 * scale)
             seg = kerb[:, ca:cb]
             seg[~worn] = paint[~worn][:, None]
-        quad = quads[k]
         poly, vis = clipped[k]
         if poly is None:
             continue
@@ -299,7 +300,6 @@ def draw_realistic_scene(
                 else "keep",
             }
         )
-        del quad
     # faces: top face lit, vertical face darker, a dark arris between
     split = rng.uniform(0.35, 0.6)
     face_rows = np.arange(nb) >= int(split * nb)

@@ -3,8 +3,8 @@
 
 Writes into the output folder: ``report.md`` (tables), ``report.json`` (the same
 numbers), ``results-<method>.json`` (every pipeline JSON), ``confusion-<method>.png``
-and up to ``max_failures`` annotated failure examples per method in
-``failures/<method>/`` (prediction above the band, truth below it).
+and the ``max_failures`` worst images per method (most errors first), annotated, in
+``failures/<method>/<image stem>.png`` (prediction above the band, truth below it).
 """
 
 from __future__ import annotations
@@ -23,6 +23,17 @@ from golden.vision.pipeline import analyse_image
 
 __all__ = ["PAPER", "evaluate_set", "write_report"]
 
+MATCH_RULE_POLYGON = (
+    "a predicted block matches a labelled block (at least 70 % inside the image) when each "
+    "one's centre lies inside the other's polygon, one to one, nearest centres first; a "
+    "prediction centred on a block less than 70 % visible is ignored, any other unmatched "
+    "prediction is spurious."
+)
+MATCH_RULE_IOU = (
+    "a predicted block matches a labelled block when their column ranges overlap with an "
+    "intersection over union of at least 0.5, one to one, best first."
+)
+
 #: The paper's figures (section 4): correct patterns at the first iteration, erased samples.
 PAPER = {"intact_first_iteration": 0.99, "erased_correct": 0.97}
 
@@ -35,7 +46,9 @@ def evaluate_set(
     keep_failures: int = 0,
 ):
     """Run every method on every labelled image: (labels, {method: MethodScore},
-    {method: [result json]}, {method: [(score, annotated png)]}, seconds per method)."""
+    {method: [result json]}, {method: [(score, annotated png)]}, seconds per method).
+    The failures kept are the ``keep_failures`` images with the most errors (worst
+    first; ties in set order), annotated after the run."""
     data = Path(data_dir)
     labels = load_labels(data)
     scores, results, failures, seconds = {}, {}, {}, {}
@@ -44,40 +57,92 @@ def evaluate_set(
         images[entry["image"]] = read_bgr(data / entry["image"])
     for m in methods:
         ms = MethodScore(m)
-        res, fails = [], []
+        res = []
         t0 = time.perf_counter()
         for entry in labels["images"]:
             r = analyse_image(images[entry["image"]], m, params)
             js = r.to_json(entry["image"])
-            s = score_image(entry, js)
-            ms.images.append(s)
+            ms.images.append(score_image(entry, js))
             res.append(js)
-            if s.failed and len(fails) < keep_failures:
-                fails.append((s, annotate(images[entry["image"]], r, entry["blocks"])))
         seconds[m] = time.perf_counter() - t0
+        worst = sorted(
+            (k for k, s in enumerate(ms.images) if s.failed),
+            key=lambda k: (-len(ms.images[k].errors), k),
+        )[:keep_failures]
+        fails = []
+        for k in worst:
+            entry = labels["images"][k]
+            r = analyse_image(images[entry["image"]], m, params)
+            fails.append((ms.images[k], annotate(images[entry["image"]], r, entry["blocks"])))
         scores[m], results[m], failures[m] = ms, res, fails
     return labels, scores, results, failures, seconds
 
 
+#: Condition bins of the realistic set: (name, test on the label entry).
+ANGLE_BINS = ((0, 30), (30, 60), (60, 90), (90, 120), (120, 150), (150, 180))
+BLUR_BINS = ((0.0, 0.0), (0.0, 8.0), (8.0, 16.0), (16.0, 1e9))
+
+
+def _realistic_conditions(e: dict) -> list[str]:
+    a = float(e.get("angle_deg", 0.0)) % 180.0
+    tags = [f"angle {lo}-{hi}" for lo, hi in ANGLE_BINS if lo <= a < hi]
+    b = float(e.get("motion_blur_px", 0.0))
+    if b <= 0:
+        tags.append("no motion blur")
+    else:
+        tags += [
+            f"motion blur {lo:g}-{hi:g} px" if hi < 1e9 else f"motion blur > {lo:g} px"
+            for lo, hi in BLUR_BINS[1:]
+            if lo < b <= hi
+        ]
+    q = e.get("jpeg_quality")
+    tags.append("PNG" if q is None else ("JPEG q 60-79" if q < 80 else "JPEG q 80-95"))
+    tags.append("grime" if e.get("grime") else "no grime")
+    tags.append(f"shadow: {e.get('shadow', 'none')}")
+    tags.append("objects beside" if e.get("objects") else "no objects")
+    return tags
+
+
+def _conditions(e: dict) -> list[str]:
+    if "angle_deg" in e:
+        return _realistic_conditions(e)
+    return [e.get("shape", "?")] + (list(e.get("lighting", [])) or ["no lighting"])
+
+
 def _by_condition(labels: dict, ms: MethodScore) -> dict:
-    """{condition: {"images": n, "failed": k}} over shapes, lighting effects and "no lighting"."""
+    """{condition: {"images", "failed", "intact_blocks", "intact_kept", "worn_blocks",
+    "worn_right"}}; an image counts under each of its conditions."""
     by_name = {e["image"]: e for e in labels["images"]}
     out: dict = {}
-    order = ["straight", "curved", "angled", "no lighting", "shadow", "low_contrast", "glare"]
+    if labels.get("realistic"):
+        order = [f"angle {lo}-{hi}" for lo, hi in ANGLE_BINS]
+    else:
+        order = ["straight", "curved", "angled", "no lighting", "shadow", "low_contrast", "glare"]
+    keys = ("images", "failed", "intact_blocks", "intact_kept", "worn_blocks", "worn_right")
     for c in order:
-        out[c] = {"images": 0, "failed": 0}
+        out[c] = dict.fromkeys(keys, 0)
     for s in ms.images:
-        e = by_name[s.image]
-        tags = [e.get("shape", "?")] + (list(e.get("lighting", [])) or ["no lighting"])
-        for t in tags:
-            slot = out.setdefault(t, {"images": 0, "failed": 0})
+        for t in _conditions(by_name[s.image]):
+            slot = out.setdefault(t, dict.fromkeys(keys, 0))
             slot["images"] += 1
             slot["failed"] += int(s.failed)
+            slot["intact_blocks"] += s.intact_blocks
+            slot["intact_kept"] += s.intact_kept
+            slot["worn_blocks"] += s.erased
+            slot["worn_right"] += s.erased_correct
     return {k: v for k, v in out.items() if v["images"]}
+
+
+def _png_name(image: str) -> str:
+    return Path(image).stem + ".png"
 
 
 def _pct(v):
     return "n/a" if v is None else f"{100 * v:.1f} %"
+
+
+def _ratio(num: int, den: int) -> str:
+    return "-" if not den else f"{100 * num / den:.1f} % ({num}/{den})"
 
 
 def _confusion_png(path: Path, method: str, conf: dict) -> None:
@@ -130,6 +195,7 @@ def write_report(
     summary = {
         "data": str(data_dir),
         "seed": labels.get("seed"),
+        "realistic": bool(labels.get("realistic")),
         "images": len(labels["images"]),
         "size": [labels.get("width"), labels.get("height")],
         "paper": PAPER,
@@ -158,9 +224,10 @@ def write_report(
         for old in fdir.glob("*.png") if fdir.exists() else []:
             old.unlink()
         for s, png in failures[m]:
-            write_png(fdir / s.image, png)
+            write_png(fdir / _png_name(s.image), png)
         summary["methods"][m]["failure_examples"] = [
-            {"image": s.image, "errors": s.errors} for s, _ in failures[m]
+            {"image": s.image, "annotated": _png_name(s.image), "errors": s.errors}
+            for s, _ in failures[m]
         ]
     (out / "report.json").write_text(json.dumps(summary, indent=1) + "\n")
     (out / "report.md").write_text(_markdown(summary, scores))
@@ -172,7 +239,13 @@ def _markdown(summary: dict, scores: dict) -> str:
         "# Vision front-end accuracy",
         "",
         f"Set `{summary['data']}`: {summary['images']} images "
-        f"{summary['size'][0]}x{summary['size'][1]}, seed {summary['seed']}.",
+        f"{summary['size'][0]}x{summary['size'][1]}, seed {summary['seed']}"
+        + (" (realistic generator)." if summary.get("realistic") else "."),
+        "",
+        "Counting rule: " + (MATCH_RULE_POLYGON if summary.get("realistic") else MATCH_RULE_IOU),
+        "Intact blocks kept = intact true blocks matched and kept; worn (erased) blocks right = "
+        "worn true blocks matched and given the repaint action of their true colour; a true "
+        "block with no match counts as wrong in both.",
         "",
         "| measure | paper | " + " | ".join(summary["methods"]) + " |",
         "| --- | --- | " + " | ".join("---" for _ in summary["methods"]) + " |",
@@ -212,17 +285,24 @@ def _markdown(summary: dict, scores: dict) -> str:
     conds = list(next(iter(ms.values()))["failed_by_condition"])
     lines += [
         "",
-        "Images with any error, by scene condition (an image counts under each of its conditions):",
+        "By scene condition (an image counts under each of its conditions): intact blocks "
+        "kept, worn blocks repainted in the right colour, images with any error:",
         "",
-        "| condition | " + " | ".join(ms) + " |",
-        "| --- | " + " | ".join("---" for _ in ms) + " |",
+        "| condition | images | "
+        + " | ".join(f"{m} kept | {m} worn right | {m} failed" for m in ms)
+        + " |",
+        "| --- | --- | " + " | ".join("--- | --- | ---" for _ in ms) + " |",
     ]
     for c in conds:
-        cells = [
-            f"{v['failed_by_condition'][c]['failed']}/{v['failed_by_condition'][c]['images']}"
-            for v in ms.values()
-        ]
-        lines.append(f"| {c} | " + " | ".join(cells) + " |")
+        cells = []
+        for v in ms.values():
+            d = v["failed_by_condition"][c]
+            cells.append(
+                f"{_ratio(d['intact_kept'], d['intact_blocks'])} | "
+                f"{_ratio(d['worn_right'], d['worn_blocks'])} | {d['failed']}"
+            )
+        n = next(iter(ms.values()))["failed_by_condition"][c]["images"]
+        lines.append(f"| {c} | {n} | " + " | ".join(cells) + " |")
     for m, v in ms.items():
         pi = v["per_image"]
         lines += [
@@ -246,5 +326,5 @@ def _markdown(summary: dict, scores: dict) -> str:
             )
         lines += ["", f"![confusion](confusion-{m}.png)", "", "Failure examples:", ""]
         for f in v["failure_examples"]:
-            lines.append(f"- `failures/{m}/{f['image']}`: " + "; ".join(f["errors"]))
+            lines.append(f"- `failures/{m}/{f['annotated']}`: " + "; ".join(f["errors"]))
     return "\n".join(lines) + "\n"

@@ -32,6 +32,12 @@ def register(tree) -> None:
         metavar="WxH",
         help="image size, the same for every image (default 640x360)",
     )
+    p.add_argument(
+        "--realistic",
+        action="store_true",
+        help="kerb at any angle and position, perspective, motion blur, grime, worn patches, "
+        "cast shadows, objects beside it, JPEG, colour casts; polygon labels (docs/vision.md)",
+    )
     p.set_defaults(func=run_curb)
 
 
@@ -39,6 +45,9 @@ def run_curb(args) -> int:
     from golden.vision.dataset import generate_dataset
 
     w, h = args.size
-    path = generate_dataset(args.out, count=args.count, seed=args.seed, width=w, height=h)
-    print(f"wrote {args.count} images {w}x{h} and {path}")
+    path = generate_dataset(
+        args.out, count=args.count, seed=args.seed, width=w, height=h, realistic=args.realistic
+    )
+    kind = "realistic " if args.realistic else ""
+    print(f"wrote {args.count} {kind}images {w}x{h} and {path}")
     return 0

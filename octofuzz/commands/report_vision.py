@@ -29,7 +29,8 @@ def register(tree) -> None:
         type=int,
         default=8,
         metavar="N",
-        help="failure examples (annotated PNG) kept per method (default 8)",
+        help="the N worst images per method (most errors first), annotated as PNG in "
+        "failures/<method>/ (default 8)",
     )
     p.set_defaults(func=run)
 
