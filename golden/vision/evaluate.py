@@ -11,7 +11,8 @@ Measures, per method:
 
 - ``intact_first_iteration``: share of the *intact patterns* -- runs of three
   consecutive true blocks all intact -- whose three blocks were found as three
-  consecutive predicted blocks whose recall gave the true colours in exactly one
+  consecutive predicted blocks (in either direction along the kerb) whose recall gave the
+  true colours in exactly one
   iteration (the paper: "distinguish the correct patterns from the first
   iteration", 99 %);
 - ``erased_correct``: share of erased blocks (partial or full) found and given
@@ -147,10 +148,14 @@ def score_image(label: dict, result: dict) -> ImageScore:
             continue
         s.intact_patterns += 1
         js = [match.get(i + k) for k in range(3)]
-        if None in js or js[1] != js[0] + 1 or js[2] != js[0] + 2:
+        if None in js:
+            continue
+        want = [b["class"] for b in run]
+        if js[1] == js[0] - 1 and js[2] == js[0] - 2:  # numbered the other way along the axis
+            js, want = js[::-1], want[::-1]
+        if js[1] != js[0] + 1 or js[2] != js[0] + 2:
             continue
         t = triples.get(js[0])
-        want = [b["class"] for b in run]
         if t is not None and t["state"] == want and t["iterations"] == 1 and t["converged"]:
             s.intact_first_iteration += 1
     return s

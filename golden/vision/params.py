@@ -63,6 +63,8 @@ class VisionParams:
         [0.8] half-heights (0 = off) and refitted. ``band_inner`` [0.6] = central
         share of the band height read for limits and classification.
     Block limits
+        ``limit_grey_weight`` [0.5]: share of the grey band's column-mean derivative
+        blended into the prepared image's column profile (``pipeline.limit_profile``);
         ``limit_smooth_px`` [3.0]: Gaussian sigma of the band's column profile; edge
         evidence = profile scaled from its ``limit_baseline_pct`` [65] percentile (0)
         to its maximum (1), minus ``limit_cost`` [0.1] per limit; the
@@ -84,7 +86,7 @@ class VisionParams:
         intensities are normalised to [0, 1] between the local black and white
         levels (``norm_percentiles`` [(3, 97)] over ``norm_window_blocks`` [4]
         block widths of band); a pixel is black if <= ``black_max`` [0.25], white
-        if >= ``white_min`` [0.75], grey in between; a block is 1 / -1 when more
+        if >= ``white_min`` [0.7], grey in between; a block is 1 / -1 when more
         than ``majority`` [0.5] of its pixels are white / black, else 0.
         ``block_margin`` [0.12]: share of the block width trimmed on each side
         (blurred limits). ``min_contrast`` [0.12]: a local white-black span below
@@ -116,6 +118,7 @@ class VisionParams:
     band_min_height_frac: float = 0.04
     band_refine: float = 0.8
     limit_smooth_px: float = 3.0
+    limit_grey_weight: float = 0.5
     min_block_frac: float = 0.04
     max_block_frac: float = 0.30
     gap_ratio: float = 1.2
@@ -134,7 +137,7 @@ class VisionParams:
     norm_percentiles: tuple[float, float] = (3.0, 97.0)
     norm_window_blocks: float = 4.0
     black_max: float = 0.25
-    white_min: float = 0.75
+    white_min: float = 0.7
     majority: float = 0.5
     block_margin: float = 0.12
     min_contrast: float = 0.12

@@ -84,6 +84,20 @@ class VisionResult:
         }
 
 
+def limit_profile(prepared_profile: np.ndarray, band_gray: np.ndarray, weight: float):
+    """Edge evidence along the band: the prepared image's column profile blended with the
+    magnitude of the grey band's column-mean derivative (each scaled to a maximum of 1),
+    ``weight`` on the latter. Under motion blur along the kerb the prepared image peaks
+    at block centres as much as at limits (the blurred square wave's second derivative);
+    the derivative of the intensity still peaks at the limits only."""
+    mean = band_gray.mean(axis=0).astype(np.float64)
+    grad = np.abs(np.gradient(mean))
+    p = prepared_profile.astype(np.float64)
+    p = p / max(float(p.max()), 1e-12)
+    g = grad / max(float(grad.max()), 1e-12)
+    return (1.0 - weight) * p + weight * g
+
+
 def working_image(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.ndarray:
     """The grey image with its longer side reduced to ``work_width`` pixels (area
     averaging), or as is."""
@@ -121,7 +135,10 @@ def analyse_image(
     )
     band_gray = sample_band(gray, band, params.band_inner, rows)
     band_prep = sample_band(prepared, band, params.band_inner, rows)
-    limits, bw = find_limits(band_prep.mean(axis=0), params)
+    profile = band_prep.mean(axis=0)
+    if params.limit_grey_weight > 0:
+        profile = limit_profile(profile, band_gray, params.limit_grey_weight)
+    limits, bw = find_limits(profile, params)
     if params.illum_correct:
         gain, glare = band_lighting(gray, band, params)
         # a saturated pixel lost the glare added to it: do not subtract it again
