@@ -151,7 +151,7 @@ def _strip_along(angle, point, half, shape, params: VisionParams) -> Strip:
     nx, ny = -ay, ax
     # parameter range of the line point + t * axis inside the image shrunk by the band
     lo, hi = -np.inf, np.inf
-    margin = abs(half) * 0.5
+    margin = abs(half) * params.strip_end_margin
     for p, d, size in ((point[0], ax, w), (point[1], ay, h)):
         pad = margin * abs(nx if size == w else ny)
         if abs(d) < 1e-9:

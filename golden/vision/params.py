@@ -44,7 +44,9 @@ class VisionParams:
         by a third (2 steps each side); ``orient_min_run`` [0.3]: rows of the
         rotated image shorter than this share of its smaller side are not scored;
         ``strip_aspect`` [0.5625]: strip height / length (the strip is resampled to
-        ``work_width`` columns);
+        ``work_width`` columns); ``strip_end_margin`` [0.0]: the strip ends where the
+        band's centre line comes within this many half-heights (its estimate from
+        the search) of the image border;
         ``strip_poly_degree`` [1]: degree of the band's centre line in the strip (a
         straight kerb stays straight under perspective; replaces ``band_poly_degree``);
         ``strip_band_cue`` ["grey"]: the band is found in the strip on the local
@@ -108,6 +110,7 @@ class VisionParams:
     orient_coarse_deg: float = 15.0
     orient_min_run: float = 0.3
     strip_aspect: float = 0.5625
+    strip_end_margin: float = 0.0
     strip_poly_degree: int = 1
     strip_band_cue: str = "grey"
     band_window_frac: float = 0.25
