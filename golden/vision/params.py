@@ -40,7 +40,7 @@ class VisionParams:
         ``orient`` [True]: search the axis angle and rectify a strip along it (False =
         the kerb is taken as running left to right across the whole image);
         ``orient_search_width`` [192] columns of the reduced grey image searched;
-        ``orient_coarse_deg`` [15]: first angle step over [0, 180), refined twice
+        ``orient_coarse_deg`` [6]: first angle step over [0, 180), refined twice
         by a third (2 steps each side); ``orient_min_run`` [0.3]: rows of the
         rotated image shorter than this share of its smaller side are not scored;
         ``strip_aspect`` [0.5625]: strip height / length (the strip is resampled to
@@ -107,7 +107,7 @@ class VisionParams:
     mexhat_sigmas_px: tuple[float, ...] = (1.5, 3.0, 6.0)
     orient: bool = True
     orient_search_width: int = 192
-    orient_coarse_deg: float = 15.0
+    orient_coarse_deg: float = 6.0
     orient_min_run: float = 0.3
     strip_aspect: float = 0.5625
     strip_end_margin: float = 0.0

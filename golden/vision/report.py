@@ -115,7 +115,22 @@ def _by_condition(labels: dict, ms: MethodScore) -> dict:
     by_name = {e["image"]: e for e in labels["images"]}
     out: dict = {}
     if labels.get("realistic"):
-        order = [f"angle {lo}-{hi}" for lo, hi in ANGLE_BINS]
+        order = [f"angle {lo}-{hi}" for lo, hi in ANGLE_BINS] + [
+            "no motion blur",
+            "motion blur 0-8 px",
+            "motion blur 8-16 px",
+            "motion blur > 16 px",
+            "PNG",
+            "JPEG q 60-79",
+            "JPEG q 80-95",
+            "no grime",
+            "grime",
+            "shadow: none",
+            "shadow: edge",
+            "shadow: pole",
+            "no objects",
+            "objects beside",
+        ]
     else:
         order = ["straight", "curved", "angled", "no lighting", "shadow", "low_contrast", "glare"]
     keys = ("images", "failed", "intact_blocks", "intact_kept", "worn_blocks", "worn_right")
