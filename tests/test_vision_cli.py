@@ -99,3 +99,33 @@ def test_report_vision(tiny_set, tmp_path, capsys):
 def test_report_vision_missing_labels(tmp_path, capsys):
     assert main(["report", "vision", "--data", str(tmp_path)]) == 2
     assert "labels.json: no such file" in capsys.readouterr().err
+
+
+def test_report_vision_on_a_realistic_set(tmp_path, capsys):
+    data = tmp_path / "real"
+    argv = ["dataset", "curb", "--realistic", "--count", "3", "--seed", "4"]
+    assert main([*argv, "--size", "320x180", "--out", str(data)]) == 0
+    labels = json.loads((data / "labels.json").read_text())
+    assert labels["realistic"] is True
+    for entry in labels["images"]:
+        suffix = ".png" if entry["jpeg_quality"] is None else ".jpg"
+        assert entry["image"].endswith(suffix) and (data / entry["image"]).is_file()
+    out = tmp_path / "rep"
+    argv = ["report", "vision", "--data", str(data), "--out", str(out), "--method", "mexhat"]
+    assert main([*argv, "--failures", "3"]) == 0
+    capsys.readouterr()
+    summary = json.loads((out / "report.json").read_text())
+    m = summary["methods"]["mexhat"]
+    conds = m["failed_by_condition"]
+    assert sum(conds[c]["images"] for c in conds if c.startswith("angle ")) == 3
+    assert (
+        sum(conds[c]["images"] for c in ("PNG", "JPEG q 60-79", "JPEG q 80-95") if c in conds) == 3
+    )
+    failures = m["failure_examples"]
+    assert len(failures) == min(3, m["failed_images"])
+    errors = [len(f["errors"]) for f in failures]
+    assert errors == sorted(errors, reverse=True)  # the worst first
+    for f in failures:
+        assert (out / "failures" / "mexhat" / f["annotated"]).stat().st_size > 0
+    text = (out / "report.md").read_text()
+    assert "Counting rule: a predicted block matches" in text and "| angle " in text
