@@ -4,7 +4,8 @@
 Sizes: 3840x2160 (the camera of Table 1) and 1280x720, one realistic kerb image each
 (``golden.vision.realistic``, seed 2026, index 0). Per method, the realistic
 (orientation-free: axis search + rectified strip, the default) pipeline beside the
-current horizontal one (``orient=False``) on the same image, and their ratio.
+current horizontal one (``orient=False``) on the same image, and the realistic one's
+cost as a multiple of the horizontal one's (wall-clock time and CPU time per image).
 Default parameters work on an image whose longer side is 640 pixels (area-reduced);
 ``mexhat full-res`` runs the Mexican-hat method on every input pixel (``work_width=0``,
 1280x720 only, horizontal pipeline). OpenCV uses the threads it decides
@@ -53,7 +54,8 @@ def main() -> int:
         for method in ("gabor", "mexhat"):
             real = _rate(image, method, REALISTIC, 5)
             hor = _rate(image, method, HORIZONTAL, 5)
-            _row(w, h, f"{method} realistic", *real, f"{real[0] / hor[0]:.2f}x the horizontal")
+            ratio = f"{hor[0] / real[0]:.2f}x wall, {real[1] / hor[1]:.2f}x CPU of the horizontal"
+            _row(w, h, f"{method} realistic", *real, ratio)
             _row(w, h, f"{method} horizontal", *hor)
         if w <= 1280:  # full resolution at 4K takes tens of seconds per image
             _row(
