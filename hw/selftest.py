@@ -28,10 +28,18 @@ from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
 from amaranth.lib.wiring import In, Out
 
+from golden.atomic_write import write_text_atomic
 from golden.errors import InputDataError
-from golden.vectors import MANIFEST, WordLayout, load_manifest, read_mem
+from golden.names import clean_identifier
+from golden.vectors import (
+    MANIFEST,
+    WordLayout,
+    check_recorded_hashes,
+    load_manifest,
+    read_mem,
+)
 from hw.axil import axil_signature, render_sv_top
-from hw.emit import emit_sv, write_text_atomic
+from hw.emit import emit_sv
 from hw.regmap import Field, Register, RegisterMap, render_c_header, render_markdown
 
 __all__ = [
@@ -72,7 +80,7 @@ class LoadedVectors:
 
 def load_vectors(directory, *, check_hashes: bool = True) -> LoadedVectors:
     """Read ``inputs.mem`` / ``expected.mem`` of an exported set. With ``check_hashes``
-    (default) a file whose SHA-256 differs from ``manifest.json`` is refused
+    (default) a set with any file whose SHA-256 differs from ``manifest.json`` is refused
     (:class:`InputDataError`, one line); tests pass ``False`` to plant a corrupted word."""
     d = Path(directory)
     manifest = load_manifest(d / MANIFEST)
@@ -80,15 +88,11 @@ def load_vectors(directory, *, check_hashes: bool = True) -> LoadedVectors:
         "inputs.mem": WordLayout.from_list(manifest["layout"]["inputs"]),
         "expected.mem": WordLayout.from_list(manifest["layout"]["expected"]),
     }
-    recorded = {e["file"]: e["sha256"] for e in manifest["files"]}
+    if check_hashes:
+        check_recorded_hashes(d, manifest)
     words = {}
     for name, layout in layouts.items():
-        path = d / name
-        words[name] = tuple(read_mem(path, layout, count=manifest["count"]))
-        if check_hashes and hashlib.sha256(path.read_bytes()).hexdigest() != recorded.get(name):
-            raise InputDataError(
-                f"{path}: sha256 differs from {d / MANIFEST} (run octofuzz vectors verify {d})"
-            )
+        words[name] = tuple(read_mem(d / name, layout, count=manifest["count"]))
     if not words["inputs.mem"]:
         raise InputDataError(f"{d / 'inputs.mem'}: no vectors")
     return LoadedVectors(
@@ -321,7 +325,7 @@ def selftest_register_map(vectors: LoadedVectors, *, core: str) -> RegisterMap:
             (Field("SCRATCH", 0, 32, "rw", "any value"),),
         ),
     )
-    base = "".join(ch if ch.isalnum() else "_" for ch in core).upper()
+    base = clean_identifier(core).upper()
     return RegisterMap(core=core, prefix=f"OFZ_ST_{base}", registers=regs)
 
 
@@ -484,7 +488,7 @@ def selftest_for_set(vector_dir, out_dir, *, check_hashes: bool = True) -> dict[
     describes: module ``octofuzz_selftest_<set>`` (see :func:`write_selftest_rtl`)."""
     from golden.vectors import load_sources
 
-    manifest, spec, config = load_sources(vector_dir)
+    manifest, spec, config = load_sources(vector_dir, check_hashes=check_hashes)
     if manifest["kind"] == "fuzzy":
         from golden.fixed import build_constants
         from hw.build import make_fuzzy_core
@@ -495,5 +499,5 @@ def selftest_for_set(vector_dir, out_dir, *, check_hashes: bool = True) -> dict[
 
         core = build_hopfield_core(spec)
     vectors = load_vectors(vector_dir, check_hashes=check_hashes)
-    base = "".join(ch if ch.isalnum() else "_" for ch in vectors.set_name.lower())
+    base = clean_identifier(vectors.set_name.lower(), digit_first=True)
     return write_selftest_rtl(core, vectors, out_dir, name=f"octofuzz_selftest_{base}")

@@ -37,11 +37,14 @@ __all__ = [
     "run_closed_loop",
     "metrics",
     "settling_time",
+    "band_2pct_deg",
 ]
 
 DISTURBANCES = ("step", "arm", "slosh")
 #: Settling band of the issue: |angle| < 0.1° and staying there.
 SETTLE_BAND_DEG = 0.1
+#: The standard settling band, per axis: 2 % of the disturbance's size on that axis.
+SETTLE_FRACTION = 0.02
 
 
 @dataclass(frozen=True)
@@ -79,6 +82,47 @@ class ClosedLoopConfig:
         return int(round(self.control_period_s / self.plant.dt_s))
 
 
+#: Ranges of the config's numbers: ``(lo, hi, lo_open)``; any other float of [plant] must be
+#: finite and >= 0 (masses, lengths, limits), any other of [disturbance] finite.
+_RANGES = {
+    "loop.control_period_s": (0.0, 1.0, True),
+    "loop.t_end_s": (0.0, 3600.0, True),
+    "loop.angle_noise_deg": (0.0, 45.0, False),
+    "loop.rate_noise_deg_s": (0.0, 1000.0, False),
+    "loop.rate_gain_s": (0.0, 10.0, False),
+    "loop.input_gain": (0.0, 100.0, True),
+    "loop.diverged_deg": (0.0, 90.0, True),
+    "plant.dt_s": (0.0, 0.1, True),
+    "plant.rotor_kv_rpm_v": (0.0, math.inf, True),
+    "plant.battery_v": (0.0, math.inf, True),
+    "plant.rotor_thrust_kgf": (0.0, math.inf, True),
+    "plant.arm_radius_m": (0.0, math.inf, True),
+    "plant.rotor_time_constant_s": (0.0, math.inf, True),
+    "plant.liquid_density_kg_l": (0.0, math.inf, True),
+    "disturbance.step_dtheta_deg": (-45.0, 45.0, False),
+    "disturbance.step_dphi_deg": (-45.0, 45.0, False),
+    "disturbance.arm_kg": (0.0, math.inf, False),
+    "disturbance.arm_reach_m": (0.0, math.inf, False),
+    "disturbance.arm_start_s": (0.0, 3600.0, False),
+    "disturbance.arm_move_s": (0.0, 3600.0, True),
+    "disturbance.slosh_eta0_deg": (-90.0, 90.0, False),
+}
+
+
+def _check_value(name: str, value) -> None:
+    """ConfigError ``NAME: reason`` unless ``value`` is finite and within its range."""
+    if isinstance(value, bool):
+        return
+    if not math.isfinite(value):
+        raise ConfigError(f"{name}: must be a finite number, got {value}")
+    lo, hi, lo_open = _RANGES.get(
+        name, (0.0 if name.startswith("plant.") else -math.inf, math.inf, False)
+    )
+    if (value <= lo if lo_open else value < lo) or value > hi:
+        low = f"{'(' if lo_open else '['}{lo:g}"
+        raise ConfigError(f"{name}: {value:g} is outside {low}, {hi:g}]")
+
+
 def _apply_section(obj, values: dict, where: str):
     known = {f.name: f for f in fields(obj)}
     out = {}
@@ -90,6 +134,7 @@ def _apply_section(obj, values: dict, where: str):
             value, int | float | bool
         ):
             raise ConfigError(f"{where}.{key}: expected a {type(cur).__name__}")
+        _check_value(f"{where}.{key}", value)
         out[key] = type(cur)(value)
     return replace(obj, **out)
 
@@ -101,14 +146,22 @@ def load_closed_loop_config(path: str | Path | None) -> ClosedLoopConfig:
         return cfg
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ConfigError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a folder, not a config file") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: not UTF-8 text (byte {exc.start})") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
     for key in data:
         if key not in ("loop", "plant", "disturbance"):
             raise ConfigError(f"{path}: {key}: unknown section (loop, plant, disturbance)")
+        if not isinstance(data[key], dict):
+            raise ConfigError(f"{path}: {key}: expected a [{key}] table")
     try:
         plant = _apply_section(cfg.plant, data.get("plant", {}), "plant")
         dist = _apply_section(cfg.disturbance, data.get("disturbance", {}), "disturbance")
@@ -296,8 +349,41 @@ def settling_time(t_s, angle_abs_deg, *, onset_s=0.0, band_deg=SETTLE_BAND_DEG):
     return out
 
 
+def band_2pct_deg(trace: Trace) -> tuple[np.ndarray, np.ndarray]:
+    """Per-axis 2 % bands (theta, phi), degrees, each (batch,).
+
+    Step: 2 % of that axis's initial error (the step size: 3.2° -> 0.064° on theta,
+    1.7° -> 0.034° on phi). ``arm`` / ``slosh`` (no initial error): 2 % of that axis's
+    peak |angle| after the onset in the same run (up to divergence).
+    """
+    bands = []
+    for series in (trace.theta_deg, trace.phi_deg):
+        if trace.disturbance == "step":
+            size = np.abs(series[0])
+        else:
+            after = np.abs(series[trace.t_s >= trace.onset_s])
+            with np.errstate(invalid="ignore"):
+                size = np.where(np.all(np.isnan(after), axis=0), np.nan, np.nanmax(after, axis=0))
+        bands.append(SETTLE_FRACTION * size)
+    return bands[0], bands[1]
+
+
+def _settling_per_band(t_s, angle_abs_deg, band_deg, onset_s) -> np.ndarray:
+    """:func:`settling_time` with one band per batch entry (band 0 or NaN: never settles)."""
+    out = np.full(angle_abs_deg.shape[1], np.nan)
+    for b, band in enumerate(band_deg):
+        if band > 0:
+            col = angle_abs_deg[:, b : b + 1]
+            out[b] = settling_time(t_s, col, onset_s=onset_s, band_deg=band)[0]
+    return out
+
+
 def metrics(trace: Trace) -> dict[str, np.ndarray]:
     """``settling_s`` (NaN = not settled), ``overshoot_deg`` and ``peak_drpm`` per batch entry.
+
+    ``settling_2pct_theta_s`` / ``settling_2pct_phi_s``: the same criterion per axis with
+    the standard 2 % band of :func:`band_2pct_deg` (``band_2pct_theta_deg``,
+    ``band_2pct_phi_deg``) instead of 0.1°.
 
     A diverged run (|angle| > ``diverged_deg``, stopped there) gets the values up to that
     point and ``settling_s`` NaN; ``diverged_s`` is when it left (NaN if it never did).
@@ -318,7 +404,22 @@ def metrics(trace: Trace) -> dict[str, np.ndarray]:
     peak = np.nanmax(np.abs(trace.drpm), axis=(0, 2))
     dead = np.isnan(worst)
     diverged = np.where(dead.any(axis=0), trace.t_s[np.argmax(dead, axis=0)], np.nan)
-    return {"settling_s": settle, "overshoot_deg": over, "peak_drpm": peak, "diverged_s": diverged}
+    band_theta, band_phi = band_2pct_deg(trace)
+    onset = trace.onset_s
+    return {
+        "settling_s": settle,
+        "overshoot_deg": over,
+        "peak_drpm": peak,
+        "diverged_s": diverged,
+        "settling_2pct_theta_s": _settling_per_band(
+            trace.t_s, np.abs(trace.theta_deg), band_theta, onset
+        ),
+        "settling_2pct_phi_s": _settling_per_band(
+            trace.t_s, np.abs(trace.phi_deg), band_phi, onset
+        ),
+        "band_2pct_theta_deg": band_theta,
+        "band_2pct_phi_deg": band_phi,
+    }
 
 
 def run_closed_loop(controller, cfg: ClosedLoopConfig, disturbance: str, *, seed=0, batch=1):

@@ -261,6 +261,25 @@ def test_missing_cross_section_is_one_line(tmp_path):
     assert str(exc.value) == f"{path}: core.cross_section_m2: missing (core cross-section A, m^2)"
 
 
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ("turns = 40000 ", "turn = 3\nturns = 40000 ", "coil.turn: unknown key (allowed: turns, "),
+        ("[line]", "[lines]\nx = 1\n[line]", "lines: unknown table (allowed: core, "),
+        ("turns = 40000 ", "turns = 10000000000 ", "coil.turns: must be in [1, 1e+09]"),
+        ("length_m = 0.40", "length_m = 1e300", "core.length_m: must be <= 1e+12"),
+    ],
+)
+def test_spec_unknown_keys_and_extreme_numbers_are_refused(tmp_path, old, new, message):
+    path = tmp_path / "h.toml"
+    text = PAPER_TOML.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(SpecError) as exc:
+        h.load_harvester_spec(path)
+    assert str(exc.value).startswith(f"{path}: {message}")
+
+
 def test_spec_field_beyond_saturation_rejected(tmp_path):
     path = tmp_path / "h.toml"
     text = PAPER_TOML.read_text().replace("flux_density_uT = 5.0", "flux_density_uT = 1e4")
@@ -324,11 +343,12 @@ def test_cli_json_keys(capsys):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["--turns", "0"], "--turns: the number of turns must be >= 1, got 0"),
-        (["--turns", "-3"], "--turns: the number of turns must be >= 1, got -3"),
-        (["--turns", "4.5"], "--turns: expected a whole number of turns, got '4.5'"),
+        (["--turns", "0"], "--turns: 0: number of turns must be in [1, 10000000]"),
+        (["--turns", "-3"], "--turns: -3: number of turns must be in [1, 10000000]"),
+        (["--turns", "4.5"], "--turns: '4.5' is not a whole number"),
         (["--field-uT", "1e6"], "--field-uT: 1e+06 uT would put 2.3e+03 T in the core"),
-        (["--field-uT", "abc"], "--field-uT: expected a number of microtesla, got 'abc'"),
+        (["--field-uT", "abc"], "--field-uT: 'abc' is not a number"),
+        (["--field-uT", "nan"], "--field-uT: 'nan': must be a finite number"),
     ],
 )
 def test_cli_errors_one_line_exit_2(capsys, argv, fragment):

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from golden.errors import ConfigError
+from golden.errors import ConfigError, shown_key
 from golden.qformat import MAX_WIDTH, ROUNDING_MODES, QFormat
 from golden.spec import FisSpec
 
@@ -84,6 +84,8 @@ def resolve_config_path(path_or_name: str | Path) -> Path:
     path = Path(path_or_name)
     if path.is_file():
         return path
+    if path.exists():
+        raise ConfigError(f"{path_or_name}: not a regular file")
     builtin = CONFIG_DIR / f"{path_or_name}.toml"
     if not path.suffix and builtin.is_file():
         return builtin
@@ -108,7 +110,7 @@ def _table(ctx: _Ctx, field: str, value: Any, allowed: tuple[str, ...] | None) -
         for key in value:
             if key not in allowed:
                 raise ctx.fail(
-                    f"{field}.{key}" if field else key,
+                    f"{field}.{shown_key(key)}" if field else shown_key(key),
                     f"unknown key (allowed: {', '.join(allowed)})",
                 )
     return value
@@ -340,7 +342,10 @@ def load_fixed_config(path_or_name: str | Path | FixedConfig, spec: FisSpec) -> 
     else:
         path = resolve_config_path(path_or_name)
         label = str(path_or_name) if Path(path_or_name).is_file() else f"builtin:{path_or_name}"
-        data = path.read_bytes()
+        try:
+            data = path.read_bytes()
+        except OSError as exc:
+            raise ConfigError(f"{label}: cannot read: {exc.strerror or exc}") from None
         try:
             doc = tomllib.loads(data.decode("utf-8"))
         except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

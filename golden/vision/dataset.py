@@ -38,6 +38,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from golden.atomic_write import write_text_atomic
 from golden.errors import UserError
 from golden.vision.image_io import write_png
 
@@ -317,9 +318,11 @@ def generate_dataset(
     width: int = 640,
     height: int = 360,
     realistic: bool = False,
+    progress=None,
 ) -> Path:
     """Write ``count`` images ``curb_NNNN.png`` (``.jpg`` where the realistic camera wrote a
-    JPEG) and ``labels.json`` into ``out_dir``."""
+    JPEG) and ``labels.json`` into ``out_dir``; ``progress(k)`` (optional) is called after
+    image ``k`` (1-based)."""
     if count < 1:
         raise UserError(f"--count {count}: must be at least 1")
     if width < 160 or height < 90:
@@ -343,6 +346,8 @@ def generate_dataset(
             name = f"curb_{i:04d}.png"
             write_png(out / name, scene.image)
         images.append({"image": name, **scene.label})
+        if progress is not None:
+            progress(i + 1)
     labels = {
         "generator": "octofuzz dataset curb" + (" --realistic" if realistic else ""),
         "version": REALISTIC_VERSION if realistic else GENERATOR_VERSION,
@@ -354,9 +359,7 @@ def generate_dataset(
         "images": images,
     }
     path = out / "labels.json"
-    tmp = path.with_name("labels.json.tmp")
-    tmp.write_text(json.dumps(labels, indent=1) + "\n")
-    tmp.replace(path)
+    write_text_atomic(path, json.dumps(labels, indent=1) + "\n")
     return path
 
 
