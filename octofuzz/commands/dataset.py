@@ -46,6 +46,12 @@ def register(tree) -> None:
         metavar="WxH",
         help="image size, the same for every image (default 640x360, at least 160x90)",
     )
+    p.add_argument(
+        "--realistic",
+        action="store_true",
+        help="kerb at any angle and position, perspective, motion blur, grime, worn patches, "
+        "cast shadows, objects beside it, JPEG, colour casts; polygon labels (docs/vision.md)",
+    )
     p.add_argument("--yes", action="store_true", help="start a run estimated over 4 hours")
     p.set_defaults(func=run_curb)
 
@@ -56,6 +62,7 @@ def run_curb(args) -> int:
     from octofuzz.progress import Progress, announce
 
     w, h = args.size
+    # the realistic generator measured about the same (60 images 640x360: 6.3 s user)
     seconds = args.count * SECONDS_PER_VGA_IMAGE * (w * h) / (640 * 360)
     announce(f"{args.count} images of {w}x{h}", seconds, yes=args.yes, field="--count")
     out = Path(args.out)
@@ -63,6 +70,15 @@ def run_curb(args) -> int:
         atomic_folder(out, field="--out", owned=("labels.json",)) as tmp,
         Progress("dataset", args.count) as bar,
     ):
-        generate_dataset(tmp, count=args.count, seed=args.seed, width=w, height=h, progress=bar)
-    print(f"wrote {args.count} images {w}x{h} and {out / 'labels.json'}")
+        generate_dataset(
+            tmp,
+            count=args.count,
+            seed=args.seed,
+            width=w,
+            height=h,
+            realistic=args.realistic,
+            progress=bar,
+        )
+    kind = "realistic " if args.realistic else ""
+    print(f"wrote {args.count} {kind}images {w}x{h} and {out / 'labels.json'}")
     return 0
