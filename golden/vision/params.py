@@ -10,10 +10,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-__all__ = ["METHODS", "VisionParams", "DEFAULT_PARAMS"]
+__all__ = ["METHODS", "MEXHAT_FILTERS", "VisionParams", "DEFAULT_PARAMS"]
 
 #: Preparation methods of the paper (section 4, Figure 7-b and 7-c).
 METHODS = ("gabor", "mexhat")
+#: Implementations of the Mexican hat: OpenCV float32, or the integer model of the RTL.
+MEXHAT_FILTERS = ("float", "fixed")
 
 
 @dataclass(frozen=True)
@@ -36,6 +38,9 @@ class VisionParams:
         ``mexhat_sigmas_px`` [(1.5, 3, 6)]: dyadic scales, each computed at the
         full working resolution (no decimation); scale-normalised responses
         ``-sigma^2 * LoG`` combined as the root mean square over scales.
+        ``mexhat_filter`` ["float"]: "float" (OpenCV, float32, reflected borders) or
+        "fixed" (the bit-accurate integer model of the hardware core,
+        :mod:`golden.vision.mexhat_fixed`: u8 pixels, replicated borders).
     Curb band
         ``band_window_frac`` [0.25]: width of the horizontal window (fraction of the
         image width) over which the local standard deviation of the prepared
@@ -86,6 +91,7 @@ class VisionParams:
     pca_samples: int = 20000
     pca_seed: int = 0
     mexhat_sigmas_px: tuple[float, ...] = (1.5, 3.0, 6.0)
+    mexhat_filter: str = "float"
     band_window_frac: float = 0.25
     band_level: float = 0.5
     band_columns: int = 48

@@ -11,18 +11,31 @@
   is a continuous wavelet only (no stationary transform); the LoG is written as
   two separable passes (``cv2.sepFilter2D``), which is exact and fast.
 
-Both return float32 images of the input's size, scaled to [0, 1] (1st and 99.5th
+:func:`mexican_hat_fixed` is the same transform computed by the integer model of the
+hardware core (:mod:`golden.vision.mexhat_fixed`), scaled to [0, 1] the same way.
+
+All return float32 images of the input's size, scaled to [0, 1] (1st and 99.5th
 percentiles), high where edges and texture are strong.
 """
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import cv2
 import numpy as np
 
-from golden.vision.params import DEFAULT_PARAMS, VisionParams
+from golden.vision.mexhat_fixed import mexhat_constants, mexhat_fixed_raw, to_pixels_raw
+from golden.vision.params import DEFAULT_PARAMS, MEXHAT_FILTERS, VisionParams
 
-__all__ = ["gabor_pca", "mexican_hat", "prepare", "length_scale"]
+__all__ = [
+    "gabor_pca",
+    "mexican_hat",
+    "mexican_hat_fixed",
+    "mexhat_sigmas",
+    "prepare",
+    "length_scale",
+]
 
 
 def length_scale(width_px: int) -> float:
@@ -90,13 +103,21 @@ def _gaussian_1d(sigma: float, order: int) -> np.ndarray:
     return g.astype(np.float32)
 
 
+def mexhat_sigmas(width_px: int, params: VisionParams = DEFAULT_PARAMS) -> tuple[float, ...]:
+    """The scales (pixels) of the Mexican hat on an image ``width_px`` columns wide."""
+    scale = length_scale(width_px)
+    return tuple(max(s * scale, 0.7) for s in params.mexhat_sigmas_px)
+
+
 def mexican_hat(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.ndarray:
     """Figure 7-c: RMS over scales of the undecimated Mexican-hat transform."""
-    scale = length_scale(gray.shape[1])
+    if params.mexhat_filter == "fixed":
+        return mexican_hat_fixed(gray, params)
+    if params.mexhat_filter not in MEXHAT_FILTERS:
+        raise ValueError(f"mexhat_filter {params.mexhat_filter!r}: must be 'float' or 'fixed'")
     acc = np.zeros(gray.shape, dtype=np.float32)
-    sigmas = params.mexhat_sigmas_px
-    for s in sigmas:
-        sigma = max(s * scale, 0.7)
+    sigmas = mexhat_sigmas(gray.shape[1], params)
+    for sigma in sigmas:
         g0 = _gaussian_1d(sigma, 0)
         g2 = _gaussian_1d(sigma, 2)
         dxx = cv2.sepFilter2D(gray, cv2.CV_32F, g2, g0, borderType=cv2.BORDER_REFLECT)
@@ -104,6 +125,21 @@ def mexican_hat(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.n
         response = -(sigma**2) * (dxx + dyy)  # Mexican hat = -sigma^2 * LoG
         acc += response * response
     return _unit_range(np.sqrt(acc / len(sigmas)))
+
+
+_constants = lru_cache(maxsize=8)(mexhat_constants)
+
+
+def mexican_hat_fixed(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.ndarray:
+    """The Mexican hat of the hardware core: integer magnitude M of the u8 image, in [0, 1].
+
+    The scaling to [0, 1] (percentiles of the whole frame) is the software's part, as
+    for the float filter; M is proportional to the RMS response (the factor drops out).
+    """
+    magnitude = mexhat_fixed_raw(
+        to_pixels_raw(gray), _constants(mexhat_sigmas(gray.shape[1], params))
+    )
+    return _unit_range(magnitude.astype(np.float32))
 
 
 def prepare(gray: np.ndarray, method: str, params: VisionParams = DEFAULT_PARAMS) -> np.ndarray:

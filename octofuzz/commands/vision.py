@@ -19,6 +19,13 @@ def register(tree) -> None:
         help="preparation: Gabor+PCA (Fig. 7-b) or Mexican hat (Fig. 7-c); default mexhat",
     )
     p.add_argument(
+        "--filter",
+        choices=("float", "fixed"),
+        default="float",
+        help="Mexican hat: OpenCV float (default) or the bit-accurate integer model of the "
+        "hardware core (docs/vision.md)",
+    )
+    p.add_argument(
         "--out",
         default="build/vision",
         metavar="DIR",
@@ -46,6 +53,8 @@ def run(args) -> int:
         if args.work_width < 0 or 0 < args.work_width < 64:
             raise UserError(f"--work-width {args.work_width}: must be 0 or at least 64")
         params = params.with_(work_width=args.work_width)
+    if args.filter != "float":
+        params = params.with_(mexhat_filter=args.filter)
     image = read_bgr(args.image)
     result = analyse_image(image, args.method, params)
     out = Path(args.out)
