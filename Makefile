@@ -7,10 +7,13 @@ STAMP  := $(VENV)/.installed-stamp
 OCTO   := $(BIN)/octofuzz
 
 # make rtl / make synth on your own spec and configs: make rtl SPEC=my.toml FIXED="a.toml b.toml"
+# MEXHAT = frame sizes of the Mexican-hat video core (MEXHAT="640x360 3840x2160"; MEXHAT= none)
 SPEC     ?= paper
 FIXED    ?= golden/configs/paper-q.toml golden/configs/paper-q-wavg.toml
 HOPFIELD ?= hopfield-paper
-CORES    := --spec $(SPEC) $(addprefix --fixed ,$(FIXED)) $(addprefix --hopfield ,$(HOPFIELD))
+MEXHAT   ?= 640x360
+CORES    := --spec $(SPEC) $(addprefix --fixed ,$(FIXED)) $(addprefix --hopfield ,$(HOPFIELD)) \
+            $(addprefix --mexhat ,$(MEXHAT))
 
 .PHONY: all venv test lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive clean
 

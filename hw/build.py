@@ -3,7 +3,9 @@
 
 Used by ``octofuzz rtl`` and ``octofuzz synth``. Per fixed config: the stream core
 ``octofuzz_<config>.sv``, its AXI4-Lite register block ``octofuzz_<config>_axil_regs.sv`` and
-the thin SystemVerilog top ``octofuzz_<config>_axil.sv``; per Hopfield spec its core; then
+the thin SystemVerilog top ``octofuzz_<config>_axil.sv``; per Hopfield spec its core; per
+``--mexhat WIDTHxHEIGHT`` the Mexican-hat video core ``octofuzz_mexhat_<W>x<H>.sv`` and its
+AXI4-Stream video top ``octofuzz_mexhat_<W>x<H>_axis.sv``; then
 ``octofuzz_regs.h``, ``regmap.md``, a Verilator waiver file ``<module>.vlt`` beside each
 Amaranth-emitted ``.sv`` and ``manifest.json``. Every input is loaded and validated before
 the first file is written; each file is written atomically.
@@ -17,7 +19,14 @@ from pathlib import Path
 
 from golden.errors import UserError
 
-__all__ = ["CoreBuild", "RtlBuild", "make_fuzzy_core", "build_rtl", "core_ports"]
+__all__ = [
+    "CoreBuild",
+    "RtlBuild",
+    "make_fuzzy_core",
+    "build_rtl",
+    "core_ports",
+    "parse_frame_size",
+]
 
 
 @dataclass
@@ -25,7 +34,7 @@ class CoreBuild:
     """One emitted core: module name, kind, its ``.sv`` and facts for docs and manifest."""
 
     name: str
-    kind: str  # "fuzzy" | "hopfield"
+    kind: str  # "fuzzy" | "hopfield" | "mexhat"
     sv: Path
     architecture: str = ""
     latency: int | None = None
@@ -33,6 +42,7 @@ class CoreBuild:
     ports: list[dict] = field(default_factory=list)
     axil_top: Path | None = None
     axil_regs: Path | None = None
+    axis_top: Path | None = None
 
 
 @dataclass
@@ -99,8 +109,29 @@ def _load_hopfield(hspec_arg: str):
     return spec, core, name
 
 
+def parse_frame_size(text: str) -> tuple[int, int]:
+    """``"640x360"`` -> (640, 360), checked against the Mexican-hat core's limits."""
+    from hw.mexhat import MAX_HEIGHT, MAX_WIDTH
+
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
+    if not m:
+        raise UserError(f"--mexhat {text}: expected WIDTHxHEIGHT in pixels, e.g. 640x360")
+    width, height = int(m.group(1)), int(m.group(2))
+    if not (2 <= width <= MAX_WIDTH and 1 <= height <= MAX_HEIGHT):
+        raise UserError(
+            f"--mexhat {text}: width must lie in [2, {MAX_WIDTH}], height in [1, {MAX_HEIGHT}]"
+        )
+    return width, height
+
+
 def build_rtl(
-    spec_arg: str, fixed_args: list[str], hopfield_args: list[str], out_dir, *, check: bool = False
+    spec_arg: str,
+    fixed_args: list[str],
+    hopfield_args: list[str],
+    out_dir,
+    *,
+    check: bool = False,
+    mexhat_args: list[str] = (),
 ) -> RtlBuild:
     """Emit all RTL for the spec and configs into ``out_dir`` (see the module docstring)."""
     from golden.fixed import build_constants, load_fixed_config
@@ -130,6 +161,20 @@ def build_rtl(
             raise UserError(f"{arg}: hopfield: core name {name!r} already used")
         names.add(name)
         hopfield.append((arg, hspec, core, name))
+    mexhat = []
+    if mexhat_args:
+        from golden.vision.mexhat_fixed import mexhat_constants
+        from hw.mexhat import MexhatCore
+
+        constants = mexhat_constants()
+        for arg in mexhat_args:
+            width, height = parse_frame_size(arg)
+            name = f"octofuzz_mexhat_{width}x{height}"
+            if name in names:
+                raise UserError(f"--mexhat {arg}: core name {name!r} already used")
+            names.add(name)
+            core = MexhatCore(constants=constants, width=width, height=height)
+            mexhat.append((arg, core, name))
 
     # ---- emit
     cores: list[CoreBuild] = []
@@ -183,18 +228,44 @@ def build_rtl(
                 ii=getattr(core, "ii", None),
             )
         )
+    for _arg, core, name in mexhat:
+        from hw.mexhat import render_axis_video_top
+
+        sv = emit_sv(core, name=name, out_dir=out_dir)
+        top = write_text_atomic(
+            out_dir / f"{name}_axis.sv",
+            render_axis_video_top(core, top=f"{name}_axis", inner=name),
+        )
+        files += [sv, checks.write_waivers(sv), top]
+        cores.append(
+            CoreBuild(
+                name=name,
+                kind="mexhat",
+                sv=sv,
+                architecture=f"{core.width}x{core.height}",
+                ports=core_ports(core),
+                latency=core.latency,
+                ii=1,
+                axis_top=top,
+            )
+        )
     if maps:
         files.append(write_text_atomic(out_dir / "octofuzz_regs.h", render_c_header(maps)))
         files.append(write_text_atomic(out_dir / "regmap.md", render_markdown(maps)))
 
     if check:
         for core in cores:
-            checks.pyslang_compile([core.sv])
+            # the video top names the core, so pyslang compiles them together
+            checks.pyslang_compile([core.sv] if core.axis_top is None else [core.axis_top, core.sv])
             checks.verilator_lint(core.sv)
             if core.axil_top is not None:
                 checks.pyslang_compile([core.axil_top, core.axil_regs])
                 checks.verilator_lint(
                     core.axil_top, extra_files=[core.axil_regs.with_suffix(".vlt"), core.axil_regs]
+                )
+            if core.axis_top is not None:
+                checks.verilator_lint(
+                    core.axis_top, extra_files=[core.sv.with_suffix(".vlt"), core.sv]
                 )
 
     # sources as the user named them (a built-in name, or a path, made relative): the same
@@ -226,6 +297,16 @@ def build_rtl(
                 "sha256": getattr(hspec, "source_sha256", ""),
             }
         )
+    for arg, core, _name in mexhat:
+        inputs.append(
+            {
+                "kind": "mexhat",
+                "source": arg,
+                "sigmas_px": list(core.constants.sigmas_px),
+                "width": core.width,
+                "height": core.height,
+            }
+        )
     core_info = []
     for cb in cores:
         item = {"module": cb.name, "kind": cb.kind, "file": cb.sv.name, "ports": cb.ports}
@@ -238,6 +319,10 @@ def build_rtl(
                     "axil_top": cb.axil_top.name,
                     "axil_regs": cb.axil_regs.name,
                 }
+            )
+        elif cb.kind == "mexhat":
+            item.update(
+                {"frame": cb.architecture, "latency": cb.latency, "axis_top": cb.axis_top.name}
             )
         else:
             item.update({"latency": cb.latency, "ii": cb.ii})

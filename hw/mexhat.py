@@ -10,7 +10,8 @@ squared responses and its integer square root. Every constant comes from
 Structure (``half`` = largest kernel half-width, 24 for sigma 6):
 
 - line buffer: one block RAM of ``width`` words x ``2 half`` pixels (the previous ``2 half``
-  rows of each column), read and written back shifted by one row per pixel; the first row
+  rows of each column), read, registered and written back shifted by one row two clocks
+  later (the next read of that column is ``width + half`` slots later); the first row
   of a frame is written into every slot and, after the last row, the last row is repeated
   (``half`` flush rows): replicated borders at no extra cost;
 - vertical pass: symmetric pre-add, constant products, a pipelined adder tree per scale and
@@ -86,10 +87,10 @@ class MexhatCore(wiring.Component):
         self.horizontal_levels = _levels(2 * max(taps) + 1)
         self.energy_levels = _levels(len(c.a_raw))
         self.sqrt_stages = (c.energy_bits + 1) // 2
-        # S0 (slot + line buffer read), pairs, products, tree, shift register, pairs,
-        # products, tree, squares, energy tree, square-root stages, output register
+        # S0 (slot + line buffer read), S1 (word), pairs, products, tree, shift register,
+        # pairs, products, tree, squares, energy tree, square-root stages, output register
         self.latency = (
-            3 + self.vertical_levels + 3 + self.horizontal_levels
+            4 + self.vertical_levels + 3 + self.horizontal_levels
             + 1 + self.energy_levels + self.sqrt_stages + 1
         )  # fmt: skip
         self.slots_per_frame = (width + self.half) * (height + self.half)
@@ -193,18 +194,24 @@ class MexhatCore(wiring.Component):
         wr = buf.write_port()
         m.d.comb += [rd.addr.eq(col[: len(rd.addr)]), rd.en.eq(ce)]
 
+        # S1: the line buffer word registered (keeps the block RAM's clock-to-out off the
+        # next path); the window is formed and written back from here
+        s1 = stage(s0, "s1_flags")
+        s1_pixel = stage(s0_pixel, "s1_pixel")
+        s1_col = stage(s0_col, "s1_col")
+        s1_word = stage(rd.data, "s1_word")
         # window: k = 0 newest row (this slot's), k = 1 .. 2 half older rows
         window = [Signal(8, name=f"win{k}") for k in range(lines + 1)]
-        word = [rd.data[8 * j : 8 * j + 8] for j in range(lines)]  # rows k = 1 .. 2 half
-        with m.If(s0.row0):
-            m.d.comb += [wk.eq(s0_pixel) for wk in window]
+        word = [s1_word[8 * j : 8 * j + 8] for j in range(lines)]  # rows k = 1 .. 2 half
+        with m.If(s1.row0):
+            m.d.comb += [wk.eq(s1_pixel) for wk in window]
         with m.Else():
-            m.d.comb += window[0].eq(Mux(s0.vflush, word[0], s0_pixel))
+            m.d.comb += window[0].eq(Mux(s1.vflush, word[0], s1_pixel))
             m.d.comb += [window[k].eq(word[k - 1]) for k in range(1, lines + 1)]
         m.d.comb += [
-            wr.addr.eq(s0_col),
+            wr.addr.eq(s1_col),
             wr.data.eq(Cat(*window[:lines])),
-            wr.en.eq(ce & s0.valid & ~s0.hflush),
+            wr.en.eq(ce & s1.valid & ~s1.hflush),
         ]
 
         # ---- vertical pass: row (centre + d) is window[half - d]
@@ -231,7 +238,7 @@ class MexhatCore(wiring.Component):
                 m.d.comb += shifted.eq(total[c.vertical_shift :])
                 outs.append(shifted)
             vertical.append(outs)
-        v_flags = delay(s0, 2 + self.vertical_levels, "vflags")
+        v_flags = delay(s1, 2 + self.vertical_levels, "vflags")
 
         # ---- horizontal pass: shift registers of vertical results, newest at tap 0
         hreg_flags = stage(v_flags, "hflags")

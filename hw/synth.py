@@ -32,7 +32,8 @@ def synth_cores(build, *, include_axil: bool = False, jobs: int = 2) -> list[tup
 
     def run(item):
         cb, label, files, top = item
-        return cb, label, synth_xilinx(files, top=top)
+        # the Mexican-hat core exhausts the WebAssembly Yosys in its SAT share pass
+        return cb, label, synth_xilinx(files, top=top, share=cb.kind != "mexhat")
 
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         return list(pool.map(run, work))

@@ -27,6 +27,13 @@ def register(tree) -> None:
         metavar="HSPEC",
         help="Hopfield spec (path or built-in name); repeatable",
     )
+    p.add_argument(
+        "--mexhat",
+        action="append",
+        default=[],
+        metavar="WxH",
+        help="Mexican-hat video core for WIDTHxHEIGHT frames (e.g. 640x360); repeatable",
+    )
     p.add_argument("--out", default="build/rtl", help="output folder (default build/rtl)")
     p.add_argument(
         "--no-check",
@@ -39,12 +46,23 @@ def register(tree) -> None:
 def run(args) -> int:
     from hw.build import build_rtl
 
-    build = build_rtl(args.spec, args.fixed, args.hopfield, args.out, check=not args.no_check)
+    build = build_rtl(
+        args.spec,
+        args.fixed,
+        args.hopfield,
+        args.out,
+        check=not args.no_check,
+        mexhat_args=args.mexhat,
+    )
     for cb in build.cores:
         extra = ""
         if cb.kind == "fuzzy":
             extra = f" ({cb.architecture}, latency {cb.latency} clk, II {cb.ii} clk)"
+        elif cb.kind == "mexhat":
+            extra = f" ({cb.architecture}, latency {cb.latency} clk, 1 pixel/clk)"
         print(f"{cb.sv}{extra}")
+        if cb.axis_top is not None:
+            print(f"{cb.axis_top} (AXI4-Stream video top)")
         if cb.axil_top is not None:
             print(f"{cb.axil_top} (AXI4-Lite top) + {cb.axil_regs}")
     print(

@@ -29,6 +29,13 @@ def register(tree) -> None:
         metavar="HSPEC",
         help="Hopfield spec (repeatable)",
     )
+    p.add_argument(
+        "--mexhat",
+        action="append",
+        default=[],
+        metavar="WxH",
+        help="Mexican-hat video core for WIDTHxHEIGHT frames (e.g. 640x360); repeatable",
+    )
     p.add_argument("--out", default="build/synth", help="work folder (default build/synth)")
     p.add_argument("--axil", action="store_true", help="also map each AXI4-Lite top")
     p.add_argument("--jobs", type=int, default=2, help="parallel Yosys runs (default 2)")
@@ -40,7 +47,7 @@ def run(args) -> int:
     from hw.emit import write_text_atomic
     from hw.synth import format_table, report_dict, synth_cores
 
-    build = build_rtl(args.spec, args.fixed, args.hopfield, args.out)
+    build = build_rtl(args.spec, args.fixed, args.hopfield, args.out, mexhat_args=args.mexhat)
     results = synth_cores(build, include_axil=args.axil, jobs=args.jobs)
     table = format_table(results)
     print(table)
