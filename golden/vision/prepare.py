@@ -38,9 +38,10 @@ __all__ = [
 ]
 
 
-def length_scale(width_px: int) -> float:
-    """Factor applied to every length parameter (the defaults are for 640 columns)."""
-    return width_px / 640.0
+def length_scale(size_px: int) -> float:
+    """Factor applied to every length parameter (the defaults are for an image whose longer
+    side is 640 pixels)."""
+    return size_px / 640.0
 
 
 def _unit_range(image: np.ndarray) -> np.ndarray:
@@ -52,7 +53,7 @@ def _unit_range(image: np.ndarray) -> np.ndarray:
 
 def gabor_features(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.ndarray:
     """Gabor local energies, float32 (h, w, n_wavelengths * n_orientations)."""
-    scale = length_scale(gray.shape[1])
+    scale = length_scale(max(gray.shape))
     feats = []
     for wavelength in params.gabor_wavelengths_px:
         lam = max(wavelength * scale, 2.5)
@@ -103,9 +104,11 @@ def _gaussian_1d(sigma: float, order: int) -> np.ndarray:
     return g.astype(np.float32)
 
 
-def mexhat_sigmas(width_px: int, params: VisionParams = DEFAULT_PARAMS) -> tuple[float, ...]:
-    """The scales (pixels) of the Mexican hat on an image ``width_px`` columns wide."""
-    scale = length_scale(width_px)
+def mexhat_sigmas(
+    shape: tuple[int, int], params: VisionParams = DEFAULT_PARAMS
+) -> tuple[float, ...]:
+    """The scales (pixels) of the Mexican hat on an image of ``shape`` (rows, columns)."""
+    scale = length_scale(max(shape))
     return tuple(max(s * scale, 0.7) for s in params.mexhat_sigmas_px)
 
 
@@ -116,7 +119,7 @@ def mexican_hat(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> np.n
     if params.mexhat_filter not in MEXHAT_FILTERS:
         raise ValueError(f"mexhat_filter {params.mexhat_filter!r}: must be 'float' or 'fixed'")
     acc = np.zeros(gray.shape, dtype=np.float32)
-    sigmas = mexhat_sigmas(gray.shape[1], params)
+    sigmas = mexhat_sigmas(gray.shape, params)
     for sigma in sigmas:
         g0 = _gaussian_1d(sigma, 0)
         g2 = _gaussian_1d(sigma, 2)
@@ -136,9 +139,7 @@ def mexican_hat_fixed(gray: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -
     The scaling to [0, 1] (percentiles of the whole frame) is the software's part, as
     for the float filter; M is proportional to the RMS response (the factor drops out).
     """
-    magnitude = mexhat_fixed_raw(
-        to_pixels_raw(gray), _constants(mexhat_sigmas(gray.shape[1], params))
-    )
+    magnitude = mexhat_fixed_raw(to_pixels_raw(gray), _constants(mexhat_sigmas(gray.shape, params)))
     return _unit_range(magnitude.astype(np.float32))
 
 
