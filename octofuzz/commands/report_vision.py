@@ -32,18 +32,26 @@ def register(tree) -> None:
         help="the N worst images per method (most errors first), annotated as PNG in "
         "failures/<method>/ (default 8)",
     )
+    p.add_argument(
+        "--filter",
+        choices=("float", "fixed"),
+        default="float",
+        help="Mexican hat: OpenCV float (default) or the bit-accurate integer model of the "
+        "hardware core",
+    )
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from pathlib import Path
 
-    from golden.vision.params import METHODS
+    from golden.vision.params import DEFAULT_PARAMS, METHODS
     from golden.vision.report import write_report
 
     out = Path(args.out) if args.out else Path("build/reports/vision") / Path(args.data).name
     methods = METHODS if args.method == "both" else (args.method,)
-    summary = write_report(args.data, out, methods, max_failures=args.failures)
+    params = DEFAULT_PARAMS.with_(mexhat_filter=args.filter)
+    summary = write_report(args.data, out, methods, params, max_failures=args.failures)
     print(f"{summary['images']} images from {args.data} (seed {summary['seed']})")
     head = f"{'method':8} {'intact@1st':>12} {'erased ok':>12} {'intact kept':>12}"
     print(head + "  (paper: 99 % / 97 %)")
