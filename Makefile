@@ -15,7 +15,7 @@ MEXHAT   ?= 640x360
 CORES    := --spec $(SPEC) $(addprefix --fixed ,$(FIXED)) $(addprefix --hopfield ,$(HOPFIELD)) \
             $(addprefix --mexhat ,$(MEXHAT))
 
-.PHONY: all venv test lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive clean
+.PHONY: all venv test lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive cosim-mexhat clean
 
 all: test
 
@@ -62,6 +62,10 @@ report-vision: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python -m bench
+
+## make cosim-mexhat: the Mexican-hat video core on 3 whole generated 1280x720 frames (Verilator, full rate); exit 1 on any mismatch
+cosim-mexhat: $(STAMP)
+	$(BIN)/python -m sim.mexhat_cosim --size 1280x720 --count 3
 
 verify-exhaustive: $(STAMP)
 	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q.toml --exhaustive

@@ -26,7 +26,8 @@ import time
 import cocotb
 import numpy as np
 from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, RisingEdge
+from cocotb.triggers import ClockCycles
+from cocotb.utils import get_sim_time
 from cocotbext.axi import AxiStreamBus, AxiStreamFrame, AxiStreamSink, AxiStreamSource
 
 from golden.vision.mexhat_fixed import mexhat_constants, mexhat_fixed_raw
@@ -36,6 +37,7 @@ SIGMAS = tuple(float(s) for s in os.environ.get("OCTOFUZZ_MEXHAT_SIGMAS", "1.5,3
 PAUSE = float(os.environ.get("OCTOFUZZ_MEXHAT_PAUSE", "0.2"))
 REPORT = os.environ.get("OCTOFUZZ_MEXHAT_REPORT", "")
 SEED = int(os.environ.get("OCTOFUZZ_TB_SEED", "1"))
+CLOCK_NS = 10
 
 
 def _pauses(probability: float, rng: random.Random):
@@ -48,7 +50,7 @@ class MexhatTB:
 
     def __init__(self, dut):
         self.dut = dut
-        cocotb.start_soon(Clock(dut.aclk, 10, unit="ns").start())
+        cocotb.start_soon(Clock(dut.aclk, CLOCK_NS, unit="ns").start())
         self.source = AxiStreamSource(
             AxiStreamBus.from_prefix(dut, "s_axis_video"), dut.aclk, dut.aresetn, False
         )
@@ -100,8 +102,7 @@ async def whole_frames_match_golden(dut):
     tb.pause(PAUSE, SEED)
     await tb.reset()
     t0 = time.monotonic()
-    cycles = {"n": 0}
-    cocotb.start_soon(_count_cycles(dut, cycles))
+    ns0 = get_sim_time("ns")
     sender = cocotb.start_soon(_send_all(tb, frames))
     mismatches = 0
     first = None
@@ -136,19 +137,13 @@ async def whole_frames_match_golden(dut):
                     "height": height,
                     "pixels": count * width * height,
                     "mismatches": mismatches,
-                    "cycles": cycles["n"],
+                    "cycles": round((get_sim_time("ns") - ns0) / CLOCK_NS),
                     "seconds": round(seconds, 2),
                     "pause": PAUSE,
                 },
                 fh,
             )
     assert mismatches == 0, f"{mismatches} mismatches; first: {first}"
-
-
-async def _count_cycles(dut, cycles: dict):
-    while True:
-        await RisingEdge(dut.aclk)
-        cycles["n"] += 1
 
 
 async def _send_all(tb: MexhatTB, frames: np.ndarray):
