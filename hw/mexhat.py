@@ -21,22 +21,30 @@ Structure (``half`` = largest kernel half-width, 24 for sigma 6):
   columns repeating the last one), pre-add, products, one tree for ``b*va + a*vb``, shift;
 - squares, their sum, a digit-by-digit square root (one stage per result bit).
 
-Streams (valid/ready, AXI4-Stream semantics; ``o.valid`` comes from a register, ``i.ready``
-= the pipeline advances and the slot takes a pixel): ``i.payload`` = ``pixel`` (u8),
-``sof`` (AXI4-Stream video ``tuser``: first pixel of a frame), ``eol`` (``tlast``: last
-pixel of a line); ``o.payload`` = ``magnitude`` (unsigned, ``magnitude_bits``), ``sof``,
-``eol``. The core counts pixels (``width`` x ``height`` are build parameters) and raises the
+Flow control: the pipeline never stalls (no clock enable to fan out). Each slot takes a
+credit when issued; there are as many credits as entries of the output FIFO
+(``fifo_depth``, more than the latency), and a credit comes back when the slot's pixel
+leaves the FIFO (or when a slot that emits nothing leaves the pipeline). Output
+backpressure thus fills the FIFO and then holds ``i.ready`` low; it never drops a pixel.
+
+Streams (valid/ready, AXI4-Stream semantics; ``o.valid`` is the FIFO's registered output,
+``i.ready`` = a credit is left and the slot takes a pixel, both from registers only):
+``i.payload`` = ``pixel`` (u8), ``sof`` (AXI4-Stream video ``tuser``: first pixel of a
+frame), ``eol`` (``tlast``: last pixel of a line); ``o.payload`` = ``magnitude``
+(unsigned, ``magnitude_bits``), ``sof``, ``eol``. The core counts pixels (``width`` x
+``height`` are build parameters) and raises the
 sticky ``sync_error`` when an input ``sof``/``eol`` disagrees with its count.
 
 Timing: a frame takes ``(width + half) * (height + half)`` slots, one per clock while both
 streams flow (the ``half`` flush columns and rows take no input); the output pixel of input
-(y, x) leaves ``latency`` clocks after input (y + half, x + half) is accepted.
+(y, x) is written into the output FIFO ``latency`` clocks after input (y + half, x + half)
+is accepted (the FIFO, ``SyncFIFOBuffered``, adds its own clocks before ``o.valid``).
 """
 
 from __future__ import annotations
 
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, signed, unsigned
-from amaranth.lib import data, memory, stream, wiring
+from amaranth.lib import data, fifo, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
 
 from golden.vision.mexhat_fixed import MexhatConstants
@@ -94,6 +102,9 @@ class MexhatCore(wiring.Component):
             + 1 + self.energy_levels + self.sqrt_stages + 1
         )  # fmt: skip
         self.slots_per_frame = (width + self.half) * (height + self.half)
+        #: output FIFO entries = credits: more than the latency, so the pipeline is never
+        #: starved of credits while the output flows
+        self.fifo_depth = 1 << (self.latency + 4).bit_length()
         self.input_layout, self.output_layout = core_layouts(c)
         super().__init__(
             {
@@ -107,15 +118,11 @@ class MexhatCore(wiring.Component):
         m = Module()
         c = self.constants
         w, h, half = self.width, self.height, self.half
-        o_valid = Signal()
-        ce = Signal()  # the whole pipeline advances (global clock enable)
-        m.d.comb += ce.eq(~o_valid | self.o.ready)
 
         def stage(value, name, shape=None):
-            """A register of ``value`` loaded when the pipeline advances."""
+            """A pipeline register of ``value`` (the pipeline never stalls: no enable)."""
             reg = Signal(shape if shape is not None else value.shape(), name=name)
-            with m.If(ce):
-                m.d.sync += reg.eq(value)
+            m.d.sync += reg.eq(value)
             return reg
 
         def delay(value, n, name):
@@ -139,14 +146,21 @@ class MexhatCore(wiring.Component):
             return values[0]
 
         # ---- slot sequencer: (row, col) over (height + half) x (width + half)
+        # A slot is issued only with a credit: one per entry of the output FIFO, taken at
+        # issue, given back when the slot's pixel leaves the FIFO (or, for a slot that
+        # emits nothing, when it leaves the pipeline). So the FIFO never overflows, the
+        # pipeline needs no stall and i.ready comes from registers only.
         row = Signal(range(h + half))
         col = Signal(range(w + half))
         takes_pixel = Signal()
         fire = Signal()
+        credits = Signal(range(self.fifo_depth + 1), init=self.fifo_depth)
+        has_credit = Signal()
         m.d.comb += [
             takes_pixel.eq((row < h) & (col < w)),
-            fire.eq(ce & (~takes_pixel | self.i.valid)),
-            self.i.ready.eq(ce & takes_pixel),
+            has_credit.eq(credits != 0),
+            fire.eq(has_credit & (~takes_pixel | self.i.valid)),
+            self.i.ready.eq(has_credit & takes_pixel),
         ]
         with m.If(fire):
             with m.If(col == w + half - 1):
@@ -192,7 +206,7 @@ class MexhatCore(wiring.Component):
         m.submodules.line_buffer = buf = memory.Memory(shape=unsigned(8 * lines), depth=w, init=[])
         rd = buf.read_port()
         wr = buf.write_port()
-        m.d.comb += [rd.addr.eq(col[: len(rd.addr)]), rd.en.eq(ce)]
+        m.d.comb += rd.addr.eq(col[: len(rd.addr)])
 
         # S1: the line buffer word registered (keeps the block RAM's clock-to-out off the
         # next path); the window is formed and written back from here
@@ -211,7 +225,7 @@ class MexhatCore(wiring.Component):
         m.d.comb += [
             wr.addr.eq(s1_col),
             wr.data.eq(Cat(*window[:lines])),
-            wr.en.eq(ce & s1.valid & ~s1.hflush),
+            wr.en.eq(s1.valid & ~s1.hflush),
         ]
 
         # ---- vertical pass: row (centre + d) is window[half - d]
@@ -251,7 +265,7 @@ class MexhatCore(wiring.Component):
             leaves = []
             for tag, value, kern in (("a", vertical[s][0], kb), ("b", vertical[s][1], ka)):
                 taps = [Signal(vout_shape, name=f"h{tag}{s}_t{k}") for k in range(half + hs + 1)]
-                with m.If(ce & v_flags.valid):
+                with m.If(v_flags.valid):
                     with m.If(v_flags.col0):
                         m.d.sync += [t.eq(value) for t in taps]
                     with m.Else():
@@ -303,16 +317,21 @@ class MexhatCore(wiring.Component):
             radicand = stage(radicand, f"sqrt{i}_e") if i else radicand
             sflags = stage(sflags, f"sqrt{i}_flags")
 
-        # ---- output register
+        # ---- output register, output FIFO, credits
         out_flags = stage(sflags, "out_flags")
         out_mag = stage(root, "out_mag", unsigned(c.magnitude_bits))
+        m.submodules.out_fifo = out_fifo = fifo.SyncFIFOBuffered(
+            width=self.output_layout.size, depth=self.fifo_depth
+        )
         m.d.comb += [
-            o_valid.eq(out_flags.valid & out_flags.emit),
-            self.o.valid.eq(o_valid),
-            self.o.payload.magnitude.eq(out_mag),
-            self.o.payload.sof.eq(out_flags.sof),
-            self.o.payload.eol.eq(out_flags.eol),
+            out_fifo.w_stream.valid.eq(out_flags.valid & out_flags.emit),
+            out_fifo.w_stream.payload.eq(Cat(out_mag, out_flags.sof, out_flags.eol)),
+            self.o.valid.eq(out_fifo.r_stream.valid),
+            self.o.payload.eq(out_fifo.r_stream.payload),
+            out_fifo.r_stream.ready.eq(self.o.ready),
         ]
+        given = (out_fifo.r_stream.valid & self.o.ready) + (out_flags.valid & ~out_flags.emit)
+        m.d.sync += credits.eq(credits - fire + given)
         return m
 
 
