@@ -306,13 +306,16 @@ class MexhatCore(wiring.Component):
         for i in reversed(range(n)):
             cur = Signal(rem_shape, name=f"sqrt{i}_cur")
             trial = Signal(rem_shape, name=f"sqrt{i}_trial")
+            diff = Signal(signed(n + 3), name=f"sqrt{i}_diff")
             take = Signal(name=f"sqrt{i}_take")
+            # one subtraction; its sign is the comparison (one carry chain, then the mux)
             m.d.comb += [
                 cur.eq(Cat(radicand[2 * i : 2 * i + 2], rem)),
                 trial.eq(Cat(Const(1, 2), root)),
-                take.eq(cur >= trial),
+                diff.eq(cur - trial),
+                take.eq(~diff[-1]),
             ]
-            rem = stage(Mux(take, cur - trial, cur), f"sqrt{i}_rem", rem_shape)
+            rem = stage(Mux(take, diff[: n + 2], cur), f"sqrt{i}_rem", rem_shape)
             root = stage(Cat(take, root), f"sqrt{i}_root", unsigned(n))
             radicand = stage(radicand, f"sqrt{i}_e") if i else radicand
             sflags = stage(sflags, f"sqrt{i}_flags")
