@@ -6,8 +6,9 @@ The float filter (:func:`golden.vision.prepare.mexican_hat`) computes, per scale
 of two separable products) and the RMS over scales. This model does the same on integers:
 u8 pixels, kernels quantised once by :func:`mexhat_constants`, exact integer sums, two
 round-half-up shifts, the sum of squares and its integer square root. Every operation, width
-and rounding is listed in docs/vision.md ("Integer Mexican hat"). Integer-only numpy (int64);
-every width is a sound worst-case bound, so nothing saturates.
+and rounding is listed in docs/vision.md ("Integer Mexican hat"). Integer-only numpy;
+every width is a sound worst-case bound, so nothing saturates (and int32 holds every word of
+the default scales; int64 is used when a word could be wider).
 """
 
 from __future__ import annotations
@@ -161,18 +162,26 @@ def to_pixels_raw(gray: np.ndarray) -> np.ndarray:
 
 
 def _correlate_rows(img: np.ndarray, kernel, axis: int) -> np.ndarray:
-    """Exact integer sum of ``kernel[d] * img[clamp(i + d)]`` along ``axis`` (replicate)."""
+    """Exact integer sum of ``kernel[d] * img[clamp(i + d)]`` along ``axis`` (replicate).
+
+    The kernel is symmetric: mirrored taps are added first (as the RTL's pre-adders do).
+    """
     half = len(kernel) // 2
     pad = [(0, 0), (0, 0)]
     pad[axis] = (half, half)
     padded = np.pad(img, pad, mode="edge")
     n = img.shape[axis]
-    out = np.zeros(img.shape, dtype=np.int64)
-    for k, coef in enumerate(kernel):
+
+    def shifted(k):
+        sl = [slice(None), slice(None)]
+        sl[axis] = slice(k, k + n)
+        return padded[tuple(sl)]
+
+    out = int(kernel[half]) * shifted(half)
+    for d in range(1, half + 1):
+        coef = int(kernel[half + d])
         if coef:
-            sl = [slice(None), slice(None)]
-            sl[axis] = slice(k, k + n)
-            out += int(coef) * padded[tuple(sl)]
+            out += coef * (shifted(half + d) + shifted(half - d))
     return out
 
 
@@ -202,11 +211,14 @@ def mexhat_fixed_raw(
 
     With ``responses=True`` also the per-scale responses ``r`` (scales, h, w).
     """
-    p = np.asarray(pixels_raw, dtype=np.int64)
+    p = np.asarray(pixels_raw)
     if p.ndim != 2 or p.min(initial=0) < 0 or p.max(initial=0) > 255:
         raise ValueError("pixels_raw: must be a 2-D array of integers in [0, 255]")
     c = constants
-    energy = np.zeros(p.shape, dtype=np.int64)
+    # int32 when every word (bounds in the constants) fits, else int64: same values
+    widest = max(c.vertical_bits, c.horizontal_bits, c.energy_bits + 1)
+    p = p.astype(np.int32 if widest <= 31 else np.int64)
+    energy = np.zeros(p.shape, dtype=p.dtype)
     rs = []
     for a, b in zip(c.a_raw, c.b_raw, strict=True):
         va = _round_shift(_correlate_rows(p, a, axis=0), c.vertical_shift)
@@ -217,5 +229,5 @@ def mexhat_fixed_raw(
         rs.append(r)
     magnitude = isqrt_raw(energy, c.energy_bits)
     if responses:
-        return magnitude, np.stack(rs)
+        return magnitude, np.stack(rs).astype(np.int64)
     return magnitude
