@@ -95,11 +95,11 @@ class MexhatCore(wiring.Component):
         self.horizontal_levels = _levels(2 * max(taps) + 1)
         self.energy_levels = _levels(len(c.a_raw))
         self.sqrt_stages = (c.energy_bits + 1) // 2
-        # S0 (slot + line buffer read), S1 (word), pairs, products, tree, shift register,
-        # pairs, products, tree, squares, energy tree, square-root stages, output register
+        # S0 (slot + line buffer read), S1 (word), pairs, products (2), tree, shift register,
+        # pairs, products (2), tree, squares (2), energy tree, square-root stages, output
         self.latency = (
-            4 + self.vertical_levels + 3 + self.horizontal_levels
-            + 1 + self.energy_levels + self.sqrt_stages + 1
+            5 + self.vertical_levels + 4 + self.horizontal_levels
+            + 2 + self.energy_levels + self.sqrt_stages + 1
         )  # fmt: skip
         self.slots_per_frame = (width + self.half) * (height + self.half)
         #: output FIFO entries = credits: more than the latency, so the pipeline is never
@@ -124,6 +124,11 @@ class MexhatCore(wiring.Component):
             reg = Signal(shape if shape is not None else value.shape(), name=name)
             m.d.sync += reg.eq(value)
             return reg
+
+        def product(value, name, shape):
+            """A product registered twice (the DSP48E1's MREG and PREG: no multiplier or
+            post-adder delay on a fabric path)."""
+            return stage(stage(value, f"{name}_m", shape), name, shape)
 
         def delay(value, n, name):
             for k in range(n):
@@ -243,7 +248,7 @@ class MexhatCore(wiring.Component):
             outs = []
             for tag, kern in (("a", ka), ("b", kb)):
                 leaves = [
-                    stage(pairs_v[d] * kern[hs + d], f"v{tag}{s}_p{d}", prod_shape)
+                    product(pairs_v[d] * kern[hs + d], f"v{tag}{s}_p{d}", prod_shape)
                     for d in range(hs + 1)
                     if kern[hs + d]
                 ]
@@ -252,7 +257,7 @@ class MexhatCore(wiring.Component):
                 m.d.comb += shifted.eq(total[c.vertical_shift :])
                 outs.append(shifted)
             vertical.append(outs)
-        v_flags = delay(s1, 2 + self.vertical_levels, "vflags")
+        v_flags = delay(s1, 3 + self.vertical_levels, "vflags")
 
         # ---- horizontal pass: shift registers of vertical results, newest at tap 0
         hreg_flags = stage(v_flags, "hflags")
@@ -282,7 +287,7 @@ class MexhatCore(wiring.Component):
                     for d in range(1, hs + 1)
                 ]
                 leaves += [
-                    stage(pair[d] * kern[hs + d], f"h{tag}{s}_p{d}", h_shape)
+                    product(pair[d] * kern[hs + d], f"h{tag}{s}_p{d}", h_shape)
                     for d in range(hs + 1)
                     if kern[hs + d]
                 ]
@@ -290,13 +295,13 @@ class MexhatCore(wiring.Component):
             r = Signal(r_shape, name=f"r{s}")
             m.d.comb += r.eq(total[c.horizontal_shift :])
             responses.append(r)
-        r_flags = delay(hreg_flags, 2 + self.horizontal_levels, "rflags")
+        r_flags = delay(hreg_flags, 3 + self.horizontal_levels, "rflags")
 
         # ---- energy E = sum r^2 and M = floor(sqrt(E))
         e_shape = unsigned(c.energy_bits)
-        squares = [stage(r * r, f"sq{s}", e_shape) for s, r in enumerate(responses)]
+        squares = [product(r * r, f"sq{s}", e_shape) for s, r in enumerate(responses)]
         energy = tree(squares, self.energy_levels, e_shape, "energy")
-        e_flags = delay(r_flags, 1 + self.energy_levels, "eflags")
+        e_flags = delay(r_flags, 2 + self.energy_levels, "eflags")
 
         n = self.sqrt_stages
         rem_shape = unsigned(n + 2)
