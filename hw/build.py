@@ -142,7 +142,13 @@ def build_rtl(
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
 
     out_dir = Path(out_dir)
-    # ---- load and validate everything first
+    # ---- load and validate everything first (frame sizes before any core is built)
+    sizes = []
+    for arg in mexhat_args:
+        size = parse_frame_size(arg)
+        if size in sizes:
+            raise UserError(f"--mexhat {arg}: frame size given twice")
+        sizes.append(size)
     spec = load_spec(spec_arg)
     fuzzy = []
     names = set()
@@ -167,8 +173,7 @@ def build_rtl(
         from hw.mexhat import MexhatCore
 
         constants = mexhat_constants()
-        for arg in mexhat_args:
-            width, height = parse_frame_size(arg)
+        for arg, (width, height) in zip(mexhat_args, sizes, strict=True):
             name = f"octofuzz_mexhat_{width}x{height}"
             if name in names:
                 raise UserError(f"--mexhat {arg}: core name {name!r} already used")
@@ -236,7 +241,16 @@ def build_rtl(
             out_dir / f"{name}_axis.sv",
             render_axis_video_top(core, top=f"{name}_axis", inner=name),
         )
-        files += [sv, checks.write_waivers(sv), top]
+        vlt = checks.write_waivers(sv)
+        write_text_atomic(
+            vlt,
+            vlt.read_text()
+            + "// UNUSEDSIGNAL: the Mexican-hat core drops low bits on purpose: the round-half-up"
+            " shifts (docs/vision.md V3, H2), the square root's used-up radicand bits and"
+            " differences, the pipeline flags the output does not carry.\n"
+            f'lint_off -rule UNUSEDSIGNAL -file "*{sv.name}"\n',
+        )
+        files += [sv, vlt, top]
         cores.append(
             CoreBuild(
                 name=name,

@@ -95,10 +95,10 @@ class MexhatCore(wiring.Component):
         self.horizontal_levels = _levels(2 * max(taps) + 1)
         self.energy_levels = _levels(len(c.a_raw))
         self.sqrt_stages = (c.energy_bits + 1) // 2
-        # S0 (slot + line buffer read), S1 (word), pairs, products (2), tree, shift register,
-        # pairs, products (2), tree, squares (2), energy tree, square-root stages, output
+        # S0 (slot + line buffer read), S1 (word), window, pairs, products (2), tree, shift
+        # register, pairs, products (2), tree, squares (2), energy tree, square roots, output
         self.latency = (
-            5 + self.vertical_levels + 4 + self.horizontal_levels
+            6 + self.vertical_levels + 4 + self.horizontal_levels
             + 2 + self.energy_levels + self.sqrt_stages + 1
         )  # fmt: skip
         self.slots_per_frame = (width + self.half) * (height + self.half)
@@ -233,10 +233,12 @@ class MexhatCore(wiring.Component):
             wr.en.eq(s1.valid & ~s1.hflush),
         ]
 
-        # ---- vertical pass: row (centre + d) is window[half - d]
-        pairs_v = [stage(window[half], "pv0", unsigned(8))]
+        # ---- vertical pass: row (centre + d) is window[half - d]; the window is
+        # registered first so that the pre-adders (in the DSP48E1s) start from flip-flops
+        taps_v = [stage(wk, f"win{k}_r") for k, wk in enumerate(window)]
+        pairs_v = [stage(taps_v[half], "pv0", unsigned(8))]
         pairs_v += [
-            stage(window[half - d] + window[half + d], f"pv{d}", unsigned(9))
+            stage(taps_v[half - d] + taps_v[half + d], f"pv{d}", unsigned(9))
             for d in range(1, half + 1)
         ]
         prod_shape = signed(c.vertical_bits)
@@ -257,7 +259,7 @@ class MexhatCore(wiring.Component):
                 m.d.comb += shifted.eq(total[c.vertical_shift :])
                 outs.append(shifted)
             vertical.append(outs)
-        v_flags = delay(s1, 3 + self.vertical_levels, "vflags")
+        v_flags = delay(s1, 4 + self.vertical_levels, "vflags")
 
         # ---- horizontal pass: shift registers of vertical results, newest at tap 0
         hreg_flags = stage(v_flags, "hflags")

@@ -35,10 +35,10 @@ def test_ports_follow_the_constants():
     assert core.output_layout.size == C.magnitude_bits + 2 == 16
     assert core.slots_per_frame == (640 + 24) * (360 + 24)
     # sigma 6: 25 vertical taps + bias (5 levels), 50 horizontal products + bias (6 levels);
-    # S0, S1, pairs, 2 product registers; shift register, pairs, 2 product registers;
-    # 2 square registers, 2 levels, 14 roots, out
+    # S0, S1, window, pairs, 2 product registers; shift register, pairs, 2 product
+    # registers; 2 square registers, 2 levels, 14 roots, out
     assert (core.vertical_levels, core.horizontal_levels) == (5, 6)
-    assert core.latency == (4 + 1) + 5 + (3 + 1) + 6 + 2 + 2 + 14 + 1
+    assert core.latency == (5 + 1) + 5 + (3 + 1) + 6 + 2 + 2 + 14 + 1
 
 
 def test_video_top_maps_the_axi_names():
