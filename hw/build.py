@@ -5,7 +5,9 @@ Used by ``octofuzz rtl`` and ``octofuzz synth``. Per fixed config: the stream co
 ``octofuzz_<config>.sv``, its AXI4-Lite register block ``octofuzz_<config>_axil_regs.sv`` and
 the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`hw.verilog_top`), its
 AXI4-Stream block ``octofuzz_<config>_axis_core.sv`` and top ``octofuzz_<config>_axis.v``;
-per Hopfield spec its core, its bus module and top (same names); then
+per Hopfield spec its core, its bus module and top (same names); per
+``--mexhat WIDTHxHEIGHT`` the Mexican-hat video core ``octofuzz_mexhat_<W>x<H>.sv`` and its
+AXI4-Stream video top ``octofuzz_mexhat_<W>x<H>_axis.sv``; then
 ``octofuzz_regs.h``, ``regmap.md``, a Verilator waiver file ``<module>.vlt`` beside each
 Amaranth-emitted ``.sv`` and ``manifest.json``. Every input is loaded and validated before
 the first file is written; each file is written atomically.
@@ -13,13 +15,21 @@ the first file is written; each file is written atomically.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from golden.errors import UserError
 from golden.names import clean_identifier
 
-__all__ = ["CoreBuild", "RtlBuild", "make_fuzzy_core", "build_rtl", "core_ports"]
+__all__ = [
+    "CoreBuild",
+    "RtlBuild",
+    "make_fuzzy_core",
+    "build_rtl",
+    "core_ports",
+    "parse_frame_size",
+]
 
 
 @dataclass
@@ -27,7 +37,7 @@ class CoreBuild:
     """One emitted core: module name, kind, its ``.sv`` and facts for docs and manifest."""
 
     name: str
-    kind: str  # "fuzzy" | "hopfield"
+    kind: str  # "fuzzy" | "hopfield" | "mexhat"
     sv: Path
     architecture: str = ""
     latency: int | None = None
@@ -105,8 +115,29 @@ def _load_hopfield(hspec_arg: str):
     return spec, core, name
 
 
+def parse_frame_size(text: str) -> tuple[int, int]:
+    """``"640x360"`` -> (640, 360), checked against the Mexican-hat core's limits."""
+    from hw.mexhat import MAX_HEIGHT, MAX_WIDTH
+
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
+    if not m:
+        raise UserError(f"--mexhat {text}: expected WIDTHxHEIGHT in pixels, e.g. 640x360")
+    width, height = int(m.group(1)), int(m.group(2))
+    if not (2 <= width <= MAX_WIDTH and 1 <= height <= MAX_HEIGHT):
+        raise UserError(
+            f"--mexhat {text}: width must lie in [2, {MAX_WIDTH}], height in [1, {MAX_HEIGHT}]"
+        )
+    return width, height
+
+
 def build_rtl(
-    spec_arg: str, fixed_args: list[str], hopfield_args: list[str], out_dir, *, check: bool = False
+    spec_arg: str,
+    fixed_args: list[str],
+    hopfield_args: list[str],
+    out_dir,
+    *,
+    check: bool = False,
+    mexhat_args: list[str] = (),
 ) -> RtlBuild:
     """Emit all RTL for the spec and configs into ``out_dir`` (see the module docstring)."""
     from golden.atomic_write import write_text_atomic
@@ -120,7 +151,13 @@ def build_rtl(
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
 
     out_dir = Path(out_dir)
-    # ---- load and validate everything first
+    # ---- load and validate everything first (frame sizes before any core is built)
+    sizes = []
+    for arg in mexhat_args:
+        size = parse_frame_size(arg)
+        if size in sizes:
+            raise UserError(f"--mexhat {arg}: frame size given twice")
+        sizes.append(size)
     spec = load_spec(spec_arg)
     fuzzy = []
     names = set()
@@ -139,6 +176,19 @@ def build_rtl(
             raise UserError(f"{arg}: hopfield: core name {name!r} already used")
         names.add(name)
         hopfield.append((arg, hspec, core, name))
+    mexhat = []
+    if mexhat_args:
+        from golden.vision.mexhat_fixed import mexhat_constants
+        from hw.mexhat import MexhatCore
+
+        constants = mexhat_constants()
+        for arg, (width, height) in zip(mexhat_args, sizes, strict=True):
+            name = f"octofuzz_mexhat_{width}x{height}"
+            if name in names:
+                raise UserError(f"--mexhat {arg}: core name {name!r} already used")
+            names.add(name)
+            core = MexhatCore(constants=constants, width=width, height=height)
+            mexhat.append((arg, core, name))
 
     # ---- emit
     cores: list[CoreBuild] = []
@@ -224,13 +274,44 @@ def build_rtl(
                 axil_regs=regs,
             )
         )
+    for _arg, core, name in mexhat:
+        from hw.mexhat import render_axis_video_top
+
+        sv = emit_sv(core, name=name, out_dir=out_dir)
+        top = write_text_atomic(
+            out_dir / f"{name}_axis.sv",
+            render_axis_video_top(core, top=f"{name}_axis", inner=name),
+        )
+        vlt = checks.write_waivers(sv)
+        write_text_atomic(
+            vlt,
+            vlt.read_text()
+            + "// UNUSEDSIGNAL: the Mexican-hat core drops low bits on purpose: the round-half-up"
+            " shifts (docs/vision.md V3, H2), the square root's used-up radicand bits and"
+            " differences, the pipeline flags the output does not carry.\n"
+            f'lint_off -rule UNUSEDSIGNAL -file "*{sv.name}"\n',
+        )
+        files += [sv, vlt, top]
+        cores.append(
+            CoreBuild(
+                name=name,
+                kind="mexhat",
+                sv=sv,
+                architecture=f"{core.width}x{core.height}",
+                ports=core_ports(core),
+                latency=core.latency,
+                ii=1,
+                axis_top=top,
+            )
+        )
     if maps:
         files.append(write_text_atomic(out_dir / "octofuzz_regs.h", render_c_header(maps)))
         files.append(write_text_atomic(out_dir / "regmap.md", render_markdown(maps)))
 
     if check:
         for core in cores:
-            checks.pyslang_compile([core.sv])
+            # the video top names the core, so pyslang compiles them together
+            checks.pyslang_compile([core.sv] if core.axis_top is None else [core.axis_top, core.sv])
             checks.verilator_lint(core.sv)
             if core.axil_top is not None:
                 checks.pyslang_compile([core.axil_top, core.axil_regs])
@@ -239,12 +320,16 @@ def build_rtl(
                     extra_files=[core.axil_regs.with_suffix(".vlt"), core.axil_regs],
                     language="1364-2005",
                 )
-            if core.axis_top is not None:
+            if core.axis_core is not None:  # fuzzy AXI4-Stream top (Verilog-2001)
                 checks.pyslang_compile([core.axis_top, core.axis_core])
                 checks.verilator_lint(
                     core.axis_top,
                     extra_files=[core.axis_core.with_suffix(".vlt"), core.axis_core],
                     language="1364-2005",
+                )
+            if core.kind == "mexhat":  # AXI4-Stream video top (SystemVerilog)
+                checks.verilator_lint(
+                    core.axis_top, extra_files=[core.sv.with_suffix(".vlt"), core.sv]
                 )
 
     # sources as the user named them (a built-in name, or a path, made relative): the same
@@ -276,6 +361,16 @@ def build_rtl(
                 "sha256": getattr(hspec, "source_sha256", ""),
             }
         )
+    for arg, core, _name in mexhat:
+        inputs.append(
+            {
+                "kind": "mexhat",
+                "source": arg,
+                "sigmas_px": list(core.constants.sigmas_px),
+                "width": core.width,
+                "height": core.height,
+            }
+        )
     core_info = []
     for cb in cores:
         item = {"module": cb.name, "kind": cb.kind, "file": cb.sv.name, "ports": cb.ports}
@@ -292,6 +387,10 @@ def build_rtl(
                     "axis_latency": cb.axis_latency,
                     "axis_packing": cb.axis_packing,
                 }
+            )
+        elif cb.kind == "mexhat":
+            item.update(
+                {"frame": cb.architecture, "latency": cb.latency, "axis_top": cb.axis_top.name}
             )
         else:
             item.update(

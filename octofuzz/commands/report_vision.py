@@ -36,6 +36,13 @@ def register(tree) -> None:
         help="the N worst images per method (most errors first), annotated as PNG in "
         "failures/<method>/ (default 8)",
     )
+    p.add_argument(
+        "--filter",
+        choices=("float", "fixed"),
+        default="float",
+        help="Mexican hat: OpenCV float (default) or the bit-accurate integer model of the "
+        "hardware core",
+    )
     p.set_defaults(func=run)
 
 
@@ -43,12 +50,13 @@ def run(args) -> int:
     from pathlib import Path
 
     from golden.atomic_write import atomic_folder
-    from golden.vision.params import METHODS
+    from golden.vision.params import DEFAULT_PARAMS, METHODS
     from golden.vision.report import write_report
     from octofuzz.progress import Progress
 
     out = Path(args.out) if args.out else Path("build/reports/vision") / Path(args.data).name
     methods = METHODS if args.method == "both" else (args.method,)
+    params = DEFAULT_PARAMS.with_(mexhat_filter=args.filter)
     with atomic_folder(out, field="--out", owned=("report.json",)) as tmp:
         with Progress("report vision", 1) as bar:
 
@@ -57,7 +65,7 @@ def run(args) -> int:
                 bar(k)
 
             summary = write_report(
-                args.data, tmp, methods, max_failures=args.failures, progress=step
+                args.data, tmp, methods, params, max_failures=args.failures, progress=step
             )
     print(f"{summary['images']} images from {args.data} (seed {summary['seed']})")
     head = f"{'method':8} {'intact@1st':>12} {'erased ok':>12} {'intact kept':>12}"

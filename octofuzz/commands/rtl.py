@@ -40,6 +40,13 @@ def register(tree) -> None:
         help="Hopfield spec (path or built-in name); repeatable",
     )
     p.add_argument(
+        "--mexhat",
+        action="append",
+        default=[],
+        metavar="WxH",
+        help="Mexican-hat video core for WIDTHxHEIGHT frames (e.g. 640x360); repeatable",
+    )
+    p.add_argument(
         "--out",
         type=output_dir,
         default=Path("build/rtl"),
@@ -59,17 +66,28 @@ def run(args) -> int:
 
     out = Path(args.out)
     with atomic_folder(out, field="--out", owned=OWNED) as tmp:
-        build = build_rtl(args.spec, args.fixed, args.hopfield, tmp, check=not args.no_check)
+        build = build_rtl(
+            args.spec,
+            args.fixed,
+            args.hopfield,
+            tmp,
+            check=not args.no_check,
+            mexhat_args=args.mexhat,
+        )
     for cb in build.cores:
         extra = ""
         if cb.kind == "fuzzy":
             extra = f" ({cb.architecture}, latency {cb.latency} clk, II {cb.ii} clk)"
+        elif cb.kind == "mexhat":
+            extra = f" ({cb.architecture}, latency {cb.latency} clk, 1 pixel/clk)"
         print(f"{shown(cb.sv, tmp, out)}{extra}")
+        if cb.kind == "mexhat":
+            print(f"{shown(cb.axis_top, tmp, out)} (AXI4-Stream video top)")
         if cb.axil_top is not None:
             print(
                 f"{shown(cb.axil_top, tmp, out)} (AXI4-Lite top) + {shown(cb.axil_regs, tmp, out)}"
             )
-        if cb.axis_top is not None:
+        if cb.axis_core is not None:
             print(
                 f"{shown(cb.axis_top, tmp, out)} (AXI4-Stream top, latency {cb.axis_latency} clk)"
                 f" + {shown(cb.axis_core, tmp, out)}"

@@ -33,6 +33,13 @@ def register(tree) -> None:
         help="Hopfield spec (repeatable)",
     )
     p.add_argument(
+        "--mexhat",
+        action="append",
+        default=[],
+        metavar="WxH",
+        help="Mexican-hat video core for WIDTHxHEIGHT frames (e.g. 640x360); repeatable",
+    )
+    p.add_argument(
         "--out",
         type=output_dir,
         default=Path("build/synth"),
@@ -52,7 +59,7 @@ def run(args) -> int:
     # each run builds and synthesises in its own temporary folder: two runs at once in one
     # checkout do not share files; the last to finish leaves its whole folder in place
     with atomic_folder(args.out, field="--out", owned=OWNED) as tmp:
-        build = build_rtl(args.spec, args.fixed, args.hopfield, tmp)
+        build = build_rtl(args.spec, args.fixed, args.hopfield, tmp, mexhat_args=args.mexhat)
         results = synth_cores(build, include_axil=args.axil, jobs=args.jobs)
         table = format_table(results)
         (tmp / "synth.txt").write_text(table + "\n")
