@@ -311,7 +311,8 @@ def build_rtl(
     if check:
         for core in cores:
             # the video top names the core, so pyslang compiles them together
-            checks.pyslang_compile([core.sv] if core.axis_top is None else [core.axis_top, core.sv])
+            video = core.kind == "mexhat"
+            checks.pyslang_compile([core.axis_top, core.sv] if video else [core.sv])
             checks.verilator_lint(core.sv)
             if core.axil_top is not None:
                 checks.pyslang_compile([core.axil_top, core.axil_regs])
@@ -327,7 +328,7 @@ def build_rtl(
                     extra_files=[core.axis_core.with_suffix(".vlt"), core.axis_core],
                     language="1364-2005",
                 )
-            if core.kind == "mexhat":  # AXI4-Stream video top (SystemVerilog)
+            if video:  # AXI4-Stream video top (SystemVerilog)
                 checks.verilator_lint(
                     core.axis_top, extra_files=[core.sv.with_suffix(".vlt"), core.sv]
                 )
