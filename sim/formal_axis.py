@@ -131,9 +131,8 @@ def stream_top_tasks(
         return FormalDut(stub=stub, make_bus=lambda core: AxiStreamFuzzy(core=core))
 
     def attach(m, p, which=("in", "out", "tlast")):
-        aresetn = Signal(name="aresetn")
-        m.d.comb += aresetn.eq(~p["rst"])
-        clocked = {"i_i_clk": p["clk"], "i_i_aresetn": aresetn}
+        # the stream top takes aclk / aresetn itself (no Amaranth clk / rst)
+        clocked = {"i_i_clk": p["aclk"], "i_i_aresetn": p["aresetn"]}
         s_beat = Cat(p["s_axis_tdata"], p["s_axis_tlast"])
         m_beat = Cat(p["m_axis_tdata"], p["m_axis_tlast"])
         for name, (valid, ready, beat, role) in {
@@ -205,7 +204,7 @@ def stream_top_tasks(
             task_depth,
             d,
             lambda m, p, which=which: attach(m, p, which),
-            ports=flat_ports(d, sync=True),
+            ports=flat_ports(d),
             commands=_MEMORY_TO_FFS,
         )
     return tasks

@@ -4,8 +4,7 @@
 from __future__ import annotations
 
 import pytest
-
-from tests.bad_input import assert_refused
+from bad_input import assert_refused
 
 CORES = ["--spec", "paper", "--fixed", "paper-q"]
 
@@ -31,7 +30,6 @@ CORES = ["--spec", "paper", "--fixed", "paper-q"]
     ],
 )
 def test_mexhat_size_refused(tmp_path, capsys, argv, field):
+    (tmp_path / "keep.txt").write_text("mine")  # beside a new --out: nothing may appear
     out = tmp_path / "out"
-    out.mkdir()
-    (out / "keep.txt").write_text("mine")
-    assert_refused([*argv, "--out", str(out)], field=field, capsys=capsys, keep=[out])
+    assert_refused([*argv, "--out", str(out)], field=field, capsys=capsys, keep=[tmp_path])
