@@ -110,3 +110,19 @@ def test_committed_sets_verify(name, monkeypatch):
         "vectors/" + name + " is stale: regenerate it with the command in vectors/README.md"
     )
     assert report.recomputed == report.count > 0
+
+
+def test_vector_set_is_written_whole_and_a_foreign_folder_is_refused(tmp_path, capsys):
+    from bad_input import assert_refused, run_cli
+
+    out = tmp_path / "set"
+    args = ["vectors", "--spec", "paper", "--fixed", "paper-q", "--count", "8", "--out", out]
+    assert run_cli([*args, "--seed", "1"], capsys)[0] == 0
+    first = (out / "manifest.json").read_bytes()
+    assert run_cli([*args, "--seed", "2"], capsys)[0] == 0  # an earlier set is replaced whole
+    assert (out / "manifest.json").read_bytes() != first
+    assert run_cli(["vectors", "verify", out], capsys)[0] == 0
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("not a vector set")
+    assert_refused([*args[:-1], mine], field="--out", capsys=capsys, keep=[tmp_path])

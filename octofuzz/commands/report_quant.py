@@ -65,6 +65,13 @@ def register(tree) -> None:
 
 
 def run(args) -> int:
+    from octofuzz.progress import Progress
+
+    with Progress("report quant", 1) as bar:  # erased however the run ends
+        return _run(args, bar)
+
+
+def _run(args, bar) -> int:
     from golden.atomic_write import atomic_folder, check_folder_replaceable
     from golden.errors import UserError
     from golden.fixed import load_fixed_config
@@ -92,12 +99,16 @@ def run(args) -> int:
                 f"3^N inputs, at most N = {MAX_EXHAUSTIVE_NEURONS} (check it with "
                 "octofuzz hopfield / octofuzz vectors --hopfield instead)"
             )
+    bar.total = (0 if args.no_synth else len(configs)) + 2
+    step = 0
     resources = None
     if not args.no_synth:
         from hw.estimate import estimate_core
 
         resources = {}
         for arg, config in configs:
+            bar(step, f"estimate {config.name}")
+            step += 1
             print(
                 f"resource estimate of {config.name} ({arg}): yosys synth_xilinx "
                 "(cached in " + args.cache + ")",
@@ -113,6 +124,8 @@ def run(args) -> int:
     for h in hop_args:
         parts += ["--hopfield", h]
     parts += ["--no-synth"] if args.no_synth else []
+    bar(step, "errors against the float reference")
+    step += 1
     data = build_quant_report(
         spec,
         configs,
@@ -122,6 +135,7 @@ def run(args) -> int:
         hopfield_specs=hspecs,
         command=shlex.join(parts),
     )
+    bar(step, "writing the report")
     out = Path(args.out)
     with atomic_folder(out, field="--out", owned=("report.json",)) as tmp:
         paths = {k: out / p.relative_to(tmp) for k, p in write_quant_report(data, tmp).items()}

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 from golden.errors import UserError
 from golden.vectors import (
@@ -36,12 +37,19 @@ def run(args) -> int:
         params = VectorParams("fuzzy", args.spec, args.fixed, selection, count, args.seed)
     if args.out is None:
         raise UserError("--out: missing (the folder to write the vector set into)")
+    from golden.atomic_write import atomic_folder
+    from golden.vectors import MANIFEST
+
     vs = generate(params)
-    manifest = write_vector_set(vs, args.out)
+    out = Path(args.out)
+    # the set is written whole into a temporary sibling and swapped in: a failed run keeps
+    # the earlier set (its manifest still matching its files)
+    with atomic_folder(out, field="--out", owned=(MANIFEST,)) as tmp:
+        write_vector_set(vs, tmp)
     print(
         f"wrote {vs.count} vectors of set {vs.name} ({params.kind}, {selection}, seed "
         f"{params.seed}): input words {vs.input_layout.width} bits, expected words "
-        f"{vs.expected_layout.width} bits -> {manifest.parent}/ (manifest.json + 7 files)"
+        f"{vs.expected_layout.width} bits -> {out}/ (manifest.json + 7 files)"
     )
     return 0
 
@@ -96,7 +104,7 @@ def register(tree) -> None:
         "--hopfield", metavar="SPEC", help="Hopfield spec instead (e.g. hopfield-paper)"
     )
     parser.add_argument(
-        "--out", type=output_dir, help="output folder (files are replaced one by one, atomically)"
+        "--out", type=output_dir, help="output folder, replaced whole when the run succeeds"
     )
     amount = parser.add_mutually_exclusive_group()
     amount.add_argument(
