@@ -13,14 +13,16 @@ run (``OUT_ITERATIONS``), so there is no constant LATENCY register.
 from __future__ import annotations
 
 from golden.hopfield_spec import HopfieldSpec
-from golden.names import clean_identifier
 from hw.axil import AxiLiteStreamTop
 from hw.regmap import (
     Field,
     Register,
     RegisterMap,
+    c_name,
+    handshake_registers,
     hash_word,
     identity_registers,
+    scratch_register,
     version_word,
 )
 
@@ -39,10 +41,6 @@ _DESCRIPTIONS = {
     "white": "bit i: paint block i white (0 where repaint is 0)",
     "input_invalid": "an input code was 10 (read as 0)",
 }
-
-
-def _c_name(text: str) -> str:
-    return clean_identifier(text).upper()
 
 
 def hopfield_register_map(
@@ -68,46 +66,20 @@ def hopfield_register_map(
             ),
             value=info,
         ),
-        Register(
-            "CTRL",
-            0x0C,
-            "Write START=1 to recall the IN_* vector (ignored while BUSY); IRQ_EN enables "
-            "the interrupt on DONE.",
-            (
-                Field("START", 0, 1, "w1s", "write 1: start (reads 0)"),
-                Field("IRQ_EN", 1, 1, "rw", "1: irq = DONE"),
-            ),
+        *handshake_registers(
+            start="Write START=1 to recall the IN_* vector (ignored while BUSY); IRQ_EN "
+            "enables the interrupt on DONE.",
+            status="BUSY while recalling; DONE when OUT_* hold the result (write 1 to clear; "
+            "an accepted START clears it too; a result in the same clock as a clear wins).",
+            busy="recall running",
         ),
-        Register(
-            "STATUS",
-            0x10,
-            "BUSY while recalling; DONE when OUT_* hold the result (write 1 to clear; an "
-            "accepted START clears it too; a result in the same clock as a clear wins).",
-            (
-                Field("BUSY", 0, 1, "ro", "recall running"),
-                Field(
-                    "DONE",
-                    1,
-                    1,
-                    "w1c",
-                    "result ready (interrupt source)",
-                    irq_enable="CTRL.IRQ_EN",
-                    hw_clear=True,
-                ),
-            ),
-        ),
-        Register(
-            "SCRATCH",
-            0x18,
-            "Free read/write word (bus check; no effect on the core).",
-            (Field("SCRATCH", 0, 32, "rw", "any value"),),
-        ),
+        scratch_register(),
     ]
     for k, (name, field) in enumerate(input_layout):
         width = field.shape.width
         regs.append(
             Register(
-                f"IN_{_c_name(name)}",
+                f"IN_{c_name(name)}",
                 0x40 + 4 * k,
                 f"Input {name}: {_DESCRIPTIONS.get(name, name)}, bits [{width - 1}:0].",
                 (Field("RAW", 0, width, "rw", f"{width}-bit word"),),
@@ -118,14 +90,14 @@ def hopfield_register_map(
         width = field.shape.width
         regs.append(
             Register(
-                f"OUT_{_c_name(name)}",
+                f"OUT_{c_name(name)}",
                 0x60 + 4 * k,
                 f"Output {name}: {_DESCRIPTIONS.get(name, name)}, bits [{width - 1}:0].",
                 (Field("RAW", 0, width, "ro", f"{width}-bit word"),),
                 signal=f"o.{name}",
             )
         )
-    return RegisterMap(core=core, prefix=f"OFZ_{_c_name(core)}", registers=tuple(regs))
+    return RegisterMap(core=core, prefix=f"OFZ_{c_name(core)}", registers=tuple(regs))
 
 
 class AxiLiteHopfield(AxiLiteStreamTop):

@@ -23,13 +23,16 @@ __all__ = [
     "Field",
     "Register",
     "RegisterMap",
+    "c_name",
     "config_id",
     "fuzzy_register_map",
+    "handshake_registers",
     "hash_word",
     "identity_registers",
     "version_word",
     "render_c_header",
     "render_markdown",
+    "scratch_register",
 ]
 
 #: Read-only MAGIC register value: ASCII "OFZ1".
@@ -130,8 +133,53 @@ def version_word(version: str | None = None) -> int:
     return parts[0] << 16 | parts[1] << 8 | parts[2]
 
 
-def _c_name(text: str) -> str:
+def c_name(text: str) -> str:
+    """``text`` as an upper-case C identifier part (register and macro names)."""
     return clean_identifier(text).upper()
+
+
+def handshake_registers(*, start: str, status: str, busy: str) -> list[Register]:
+    """CTRL (0x0C: START w1s, IRQ_EN) and STATUS (0x10: BUSY, DONE event cleared by software
+    or an accepted START) of a one-at-a-time bus top; the strings describe CTRL, STATUS and
+    BUSY for this core."""
+    return [
+        Register(
+            "CTRL",
+            0x0C,
+            start,
+            (
+                Field("START", 0, 1, "w1s", "write 1: start (reads 0)"),
+                Field("IRQ_EN", 1, 1, "rw", "1: irq = DONE"),
+            ),
+        ),
+        Register(
+            "STATUS",
+            0x10,
+            status,
+            (
+                Field("BUSY", 0, 1, "ro", busy),
+                Field(
+                    "DONE",
+                    1,
+                    1,
+                    "w1c",
+                    "result ready (interrupt source)",
+                    irq_enable="CTRL.IRQ_EN",
+                    hw_clear=True,
+                ),
+            ),
+        ),
+    ]
+
+
+def scratch_register() -> Register:
+    """SCRATCH (0x18): a free read/write word to check the bus path."""
+    return Register(
+        "SCRATCH",
+        0x18,
+        "Free read/write word (bus check; no effect on the core).",
+        (Field("SCRATCH", 0, 32, "rw", "any value"),),
+    )
 
 
 def identity_registers(
@@ -196,34 +244,13 @@ def fuzzy_register_map(
             ),
             value=info,
         ),
-        Register(
-            "CTRL",
-            0x0C,
-            "Write START=1 to run one inference on the IN_* registers "
+        *handshake_registers(
+            start="Write START=1 to run one inference on the IN_* registers "
             "(ignored while BUSY); IRQ_EN enables the interrupt on DONE.",
-            (
-                Field("START", 0, 1, "w1s", "write 1: start (reads 0)"),
-                Field("IRQ_EN", 1, 1, "rw", "1: irq = DONE"),
-            ),
-        ),
-        Register(
-            "STATUS",
-            0x10,
-            "BUSY while an inference runs; DONE when OUT_* and FLAGS hold its "
+            status="BUSY while an inference runs; DONE when OUT_* and FLAGS hold its "
             "result (write 1 to clear; an accepted START clears it too; a result "
             "arriving in the same clock as a clear wins).",
-            (
-                Field("BUSY", 0, 1, "ro", "inference running"),
-                Field(
-                    "DONE",
-                    1,
-                    1,
-                    "w1c",
-                    "result ready (interrupt source)",
-                    irq_enable="CTRL.IRQ_EN",
-                    hw_clear=True,
-                ),
-            ),
+            busy="inference running",
         ),
         Register(
             "FLAGS",
@@ -231,7 +258,7 @@ def fuzzy_register_map(
             "Flags of the last result.",
             tuple(
                 Field(
-                    f"{_c_name(name)}_SATURATED",
+                    f"{c_name(name)}_SATURATED",
                     i,
                     1,
                     "ro",
@@ -245,12 +272,7 @@ def fuzzy_register_map(
                 ),
             ),
         ),
-        Register(
-            "SCRATCH",
-            0x18,
-            "Free read/write word (bus check; no effect on the core).",
-            (Field("SCRATCH", 0, 32, "rw", "any value"),),
-        ),
+        scratch_register(),
         ident[2],
         Register(
             "SPEC_ID",
@@ -285,7 +307,7 @@ def fuzzy_register_map(
     for i, (name, fmt) in enumerate(zip(c.input_names, c.input_formats, strict=True)):
         regs.append(
             Register(
-                f"IN_{_c_name(name)}",
+                f"IN_{c_name(name)}",
                 base_in + 4 * i,
                 f"Input {name}: raw {fmt} word in bits [{fmt.width - 1}:0] (upper bits ignored).",
                 (Field("RAW", 0, fmt.width, "rw", f"{fmt} raw word", fmt=fmt),),
@@ -296,7 +318,7 @@ def fuzzy_register_map(
     for o, (name, fmt) in enumerate(zip(c.output_names, c.output_formats, strict=True)):
         regs.append(
             Register(
-                f"OUT_{_c_name(name)}",
+                f"OUT_{c_name(name)}",
                 base_out + 4 * o,
                 f"Output {name}: raw {fmt} word, {'sign' if fmt.signed else 'zero'}-extended "
                 "to 32 bits.",
@@ -308,7 +330,7 @@ def fuzzy_register_map(
     if last >= 1 << 12:
         raise ValueError(f"{core}: register map needs more than 4 KiB")
     return RegisterMap(
-        core=core, prefix=f"OFZ_{_c_name(core.removeprefix('octofuzz_'))}", registers=tuple(regs)
+        core=core, prefix=f"OFZ_{c_name(core.removeprefix('octofuzz_'))}", registers=tuple(regs)
     )
 
 
