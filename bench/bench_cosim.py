@@ -71,7 +71,7 @@ def main() -> int:
         exe = harness_executable(dut)
         x = random_raw(c.input_formats, HARNESS_VECTORS, seed=2)
         model = FixedModel(c)
-        inp = dut.in_layout.pack({n: x[:, i] for i, n in enumerate(c.input_names)})
+        inp = dut.in_layout.pack_records({n: x[:, i] for i, n in enumerate(c.input_names)})
         exp = expected_payload(dut, model.infer_raw(x))
         cpu0, t0 = _children_cpu(), time.perf_counter()
         hres = run_stream_harness(exe, [(inp, exp)])

@@ -25,6 +25,7 @@ from __future__ import annotations
 from amaranth.hdl import Module, ResetInserter, Signal, Value
 from amaranth.lib import wiring
 
+from golden.names import NO_RULE_FIRED, saturated_name
 from hw.axil_regfile import (
     BUS_WAIVERS,
     AxiLiteRegisterFile,
@@ -143,29 +144,24 @@ class AxiLiteStreamTop(wiring.Component):
 class AxiLiteFuzzy(AxiLiteStreamTop):
     """Fuzzy core behind the register file of :func:`hw.regmap.fuzzy_register_map`.
 
-    ``core``: any component with the fuzzy stream ports ``s_valid``/``s_ready``/``s_<input>``,
-    ``m_valid``/``m_ready``/``m_<output>``/``m_<input>_saturated``/``m_no_rule_fired`` and
-    ``constants`` (:class:`golden.fixed.FixedConstants`); ``plant`` as the register file's.
+    ``core``: any component with the fuzzy stream ports of
+    :func:`hw.fuzzy_common.stream_signature` (``i`` / ``o``) and ``constants``
+    (:class:`golden.fixed.FixedConstants`); ``plant`` as the register file's.
     """
 
     def __init__(self, *, core, regmap: RegisterMap, plant: frozenset[str] = frozenset()):
         c = core.constants
         by_signal = {r.signal: r for r in regmap.registers if r.signal}
-        inputs = [(by_signal[f"s_{n}"].name, getattr(core, f"s_{n}")) for n in c.input_names]
-        results = []
-        for name, fmt in zip(c.output_names, c.output_formats, strict=True):
-            port = getattr(core, f"m_{name}")
-            results.append(
-                (by_signal[f"m_{name}"].name, None, port.as_signed() if fmt.signed else port)
-            )
+        inputs = [(by_signal[f"i.{n}"].name, core.i.payload[n]) for n in c.input_names]
+        results = [(by_signal[f"o.{n}"].name, None, core.o.payload[n]) for n in c.output_names]
         flags = regmap.by_name("FLAGS").fields
-        sources = [getattr(core, f"m_{n}_saturated") for n in c.input_names]
-        sources.append(core.m_no_rule_fired)
+        sources = [core.o.payload[saturated_name(n)] for n in c.input_names]
+        sources.append(core.o.payload[NO_RULE_FIRED])
         results += [("FLAGS", f.name, v) for f, v in zip(flags, sources, strict=True)]
         super().__init__(
             core=core,
             regmap=regmap,
-            handshake=(core.s_valid, core.s_ready, core.m_valid, core.m_ready),
+            handshake=(core.i.valid, core.i.ready, core.o.valid, core.o.ready),
             inputs=inputs,
             results=results,
             plant=plant,

@@ -2,7 +2,7 @@
 """AXI4-Stream top of a fuzzy core (either architecture), for an AXI DMA or any stream source.
 
 :class:`AxiStreamFuzzy` (emitted as ``<core>_axis_core.sv``) wraps a stream core from
-:func:`hw.build.make_fuzzy_core` between two :class:`hw.skid.SkidBuffer` register slices:
+:func:`hw.build.make_core` between two :class:`hw.skid.SkidBuffer` register slices:
 
     s_axis ─► skid ─► core (wavg: 1 / clock; centroid: 1 / II) ─► skid ─► m_axis
                  └─ tlast ─► FIFO (one entry per inference in flight) ─┘
@@ -42,6 +42,7 @@ from amaranth.lib import data, wiring
 from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.wiring import In, Out
 
+from golden.names import NO_RULE_FIRED, saturated_name
 from hw.skid import SkidBuffer
 
 __all__ = ["StreamField", "StreamPacking", "stream_packing", "AxiStreamFuzzy", "render_axis_top"]
@@ -195,20 +196,19 @@ class AxiStreamFuzzy(wiring.Component):
             in_skid.i.payload.tdata.eq(self.s_axis_tdata),
             in_skid.i.payload.tlast.eq(self.s_axis_tlast),
             self.s_axis_tready.eq(in_skid.i.ready & self.aresetn),
-            core.s_valid.eq(in_skid.o.valid & tlast.w_rdy),
-            in_skid.o.ready.eq(core.s_ready & tlast.w_rdy),
-            tlast.w_en.eq(core.s_valid & core.s_ready),
+            core.i.valid.eq(in_skid.o.valid & tlast.w_rdy),
+            in_skid.o.ready.eq(core.i.ready & tlast.w_rdy),
+            tlast.w_en.eq(core.i.valid & core.i.ready),
             tlast.w_data.eq(in_skid.o.payload.tlast),
         ]
         word = in_skid.o.payload.tdata
         for f in p.inputs:
-            m.d.comb += getattr(core, f"s_{f.name}").eq(word[f.lsb : f.lsb + f.width])
+            m.d.comb += core.i.payload[f.name].eq(word[f.lsb : f.lsb + f.width])
 
         # ---- core -> skid -> m_axis
-        values = {name: getattr(core, f"m_{name}") for name in c.output_names}
-        values["flags"] = Cat(
-            *[getattr(core, f"m_{n}_saturated") for n in c.input_names], core.m_no_rule_fired
-        )
+        out = core.o.payload
+        values = {name: out[name] for name in c.output_names}
+        values["flags"] = Cat(*[out[saturated_name(n)] for n in c.input_names], out[NO_RULE_FIRED])
         parts, offset = [], 0
         for f in p.outputs:
             if f.lsb > offset:
@@ -218,11 +218,11 @@ class AxiStreamFuzzy(wiring.Component):
         if p.out_width > offset:
             parts.append(Const(0, p.out_width - offset))
         m.d.comb += [
-            out_skid.i.valid.eq(core.m_valid),
+            out_skid.i.valid.eq(core.o.valid),
             out_skid.i.payload.tdata.eq(Cat(*parts)),
             out_skid.i.payload.tlast.eq(tlast.r_data),
-            core.m_ready.eq(out_skid.i.ready),
-            tlast.r_en.eq(core.m_valid & core.m_ready),
+            core.o.ready.eq(out_skid.i.ready),
+            tlast.r_en.eq(core.o.valid & core.o.ready),
             self.m_axis_tvalid.eq(out_skid.o.valid & self.aresetn),
             self.m_axis_tdata.eq(out_skid.o.payload.tdata),
             self.m_axis_tlast.eq(out_skid.o.payload.tlast),

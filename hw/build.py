@@ -25,7 +25,8 @@ from golden.names import clean_identifier
 __all__ = [
     "CoreBuild",
     "RtlBuild",
-    "make_fuzzy_core",
+    "make_core",
+    "core_signature",
     "build_rtl",
     "core_ports",
     "parse_frame_size",
@@ -63,15 +64,36 @@ def _module_name(text: str) -> str:
     return f"octofuzz_{name}"
 
 
-def make_fuzzy_core(constants):
-    """The stream core for ``constants.architecture``."""
-    if constants.architecture == "wavg":
+def make_core(source):
+    """THE core factory: the stream core for ``source`` — :class:`golden.fixed.FixedConstants`
+    (``FuzzyWavgCore`` or ``FuzzyCentroidCore`` by its ``architecture``) or a
+    :class:`golden.hopfield_spec.HopfieldSpec` (``HopfieldCore``). Its schedule without
+    building it: :func:`hw.plans.plan_for`."""
+    arch = getattr(source, "architecture", None)
+    if arch == "wavg":
         from hw.fuzzy_wavg import FuzzyWavgCore
 
-        return FuzzyWavgCore(constants=constants)
-    from hw.fuzzy_centroid import FuzzyCentroidCore
+        return FuzzyWavgCore(constants=source)
+    if arch == "centroid":
+        from hw.fuzzy_centroid import FuzzyCentroidCore
 
-    return FuzzyCentroidCore(constants=constants)
+        return FuzzyCentroidCore(constants=source)
+    if arch is None and hasattr(source, "neurons"):
+        from hw.hopfield import HopfieldCore
+
+        return HopfieldCore(spec=source)
+    raise ValueError(f"no RTL core for architecture {arch!r}")
+
+
+def core_signature(source):
+    """The ports of ``make_core(source)`` without building the core (a ``wiring.Signature``)."""
+    from hw.payload import hopfield_payload_layouts, stream_core_signature
+
+    if getattr(source, "architecture", None) is None and hasattr(source, "neurons"):
+        return stream_core_signature(*hopfield_payload_layouts(source))
+    from hw.fuzzy_common import stream_signature
+
+    return stream_signature(source)
 
 
 def core_ports(component) -> list[dict]:
@@ -104,10 +126,8 @@ def _load_hopfield(hspec_arg: str):
         import hw.hopfield as hw_hopfield
     except ImportError as exc:
         raise UserError(f"--hopfield {hspec_arg}: hw.hopfield is not available ({exc})") from None
-    if not hasattr(hw_hopfield, "build_hopfield_core"):
-        raise UserError(f"--hopfield {hspec_arg}: hw.hopfield has no build_hopfield_core")
     spec = load_hopfield_spec(hspec_arg)
-    core = hw_hopfield.build_hopfield_core(spec)
+    core = make_core(spec)
     if hasattr(hw_hopfield, "core_name"):
         name = hw_hopfield.core_name(spec)
     else:
@@ -168,7 +188,7 @@ def build_rtl(
         if name in names:
             raise UserError(f"{arg}: fixed: two configs give the same core name {name!r}")
         names.add(name)
-        fuzzy.append((arg, config, constants, name, make_fuzzy_core(constants)))
+        fuzzy.append((arg, config, constants, name, make_core(constants)))
     hopfield = []
     for arg in hopfield_args:
         hspec, core, name = _load_hopfield(arg)
@@ -208,7 +228,7 @@ def build_rtl(
         maps.append(rmap)
         regs_name = f"{name}_axil_regs"
         regs = emit_sv(
-            AxiLiteFuzzy(core=make_fuzzy_core(constants), regmap=rmap),
+            AxiLiteFuzzy(core=make_core(constants), regmap=rmap),
             name=regs_name,
             out_dir=out_dir,
         )
@@ -217,7 +237,7 @@ def build_rtl(
             out_dir / f"{name}_axil.v", render_axil_top(top=f"{name}_axil", inner=regs_name)
         )
         files.append(top)
-        axis = AxiStreamFuzzy(core=make_fuzzy_core(constants))
+        axis = AxiStreamFuzzy(core=make_core(constants))
         axis_core = emit_sv(axis, name=f"{name}_axis_core", out_dir=out_dir)
         axis_top = write_text_atomic(
             out_dir / f"{name}_axis.v",
@@ -242,12 +262,11 @@ def build_rtl(
             )
         )
     for _arg, hspec, core, name in hopfield:
-        from hw.hopfield import build_hopfield_core
         from hw.hopfield_axil import AxiLiteHopfield, hopfield_register_map
 
         sv = emit_sv(core, name=name, out_dir=out_dir)
         files += [sv, checks.write_waivers(sv)]
-        bus_core = build_hopfield_core(hspec)
+        bus_core = make_core(hspec)
         rmap = hopfield_register_map(
             hspec,
             core=name,

@@ -1,51 +1,44 @@
 # SPDX-License-Identifier: MIT
 """Parts shared by the two fuzzy controller cores (docs/fixed-point.md steps 1-5 and W9/C12).
 
-* :func:`stream_signature` — the cores' ports (AXI-Stream style valid/ready, one word per
-  input in, all outputs + flags out).
+* :func:`stream_signature` — the cores' ports: ``i`` / ``o`` streams (``amaranth.lib.stream``,
+  AXI-Stream style valid/ready) with the payloads of :mod:`hw.payload`.
 * :func:`build_front_end` — saturation flags (step 1), membership ROMs (step 2, one
   BRAM-friendly ROM per input with a non-transparent, enabled read port), rule strengths
   (steps 3a + 4, ``and = "min"``).
 * :func:`finish_output` — sign, clamp and no-rule midpoint of one output (W9 / C12).
-* :func:`strength_groups` — the distinct rule sets ``rules_for(o, s)`` (each becomes ONE
-  sum or max tree shared by every output/set that uses it).
+* :func:`build_sparse_front_end` — steps 1-4 for the active windows only
+  (:class:`hw.plans.SparseWindows`).
 
 Every number comes from :class:`golden.fixed.FixedConstants`; nothing is recomputed here.
 """
 
 from __future__ import annotations
 
-import numpy as np
 from amaranth.hdl import Const, Module, Mux, Value, signed, unsigned
-from amaranth.lib import data, memory
-from amaranth.lib.wiring import In, Out, Signature
+from amaranth.lib import memory
+from amaranth.lib.wiring import Signature
 
 from golden.errors import ConfigError
 from golden.qformat import QFormat
+from hw.payload import fuzzy_payload_layouts, stream_core_signature
 from hw.pipeline import Pipeline, Staged
+from hw.plans import ROM_STAGE, SparseWindows
 
 __all__ = [
     "ROM_STAGE",
     "shape_of",
     "stream_signature",
-    "result_layout",
     "check_supported",
     "build_front_end",
     "round_shift",
     "clamp_needed",
     "clamp_output",
     "finish_output",
-    "strength_groups",
-    "SparseWindows",
-    "sparse_windows",
     "build_sparse_front_end",
     "min_value",
     "max_value",
 ]
-
-
-#: Stage in which ROM words are valid: address in stage s, BRAM read + output register -> s + 2.
-ROM_STAGE = 2
 
 
 def shape_of(fmt: QFormat):
@@ -54,31 +47,10 @@ def shape_of(fmt: QFormat):
 
 
 def stream_signature(c) -> Signature:
-    """Ports: ``s_valid``/``s_ready``/``s_<input>`` in; ``m_valid``/``m_ready``/``m_<output>``,
-    ``m_<input>_saturated``, ``m_no_rule_fired`` out (raw words in their Q formats)."""
-    members = {"s_valid": In(1), "s_ready": Out(1)}
-    for name, fmt in zip(c.input_names, c.input_formats, strict=True):
-        members[f"s_{name}"] = In(shape_of(fmt))
-    members["m_valid"] = Out(1)
-    members["m_ready"] = In(1)
-    for name, fmt in zip(c.output_names, c.output_formats, strict=True):
-        members[f"m_{name}"] = Out(shape_of(fmt))
-    for name in c.input_names:
-        members[f"m_{name}_saturated"] = Out(1)
-    members["m_no_rule_fired"] = Out(1)
-    return Signature(members)
-
-
-def result_layout(c) -> data.StructLayout:
-    """One result of a core as a struct, fields LSB first: the outputs (their formats), then
-    ``<input>_saturated`` per input, then ``no_rule_fired`` (the ``m_*`` ports without ``m_``)."""
-    fields = {}
-    for name, fmt in zip(c.output_names, c.output_formats, strict=True):
-        fields[name] = shape_of(fmt)
-    for name in c.input_names:
-        fields[f"{name}_saturated"] = unsigned(1)
-    fields["no_rule_fired"] = unsigned(1)
-    return data.StructLayout(fields)
+    """Ports: ``i`` (stream in, payload = the raw input words) and ``o`` (stream out,
+    payload = the raw output words, ``<input>_saturated`` per input, ``no_rule_fired``);
+    both payloads are :func:`hw.payload.fuzzy_payload_layouts` (fields LSB first)."""
+    return stream_core_signature(*fuzzy_payload_layouts(c))
 
 
 def check_supported(c) -> None:
@@ -167,17 +139,6 @@ def build_front_end(m: Module, p: Pipeline, c, x_ports) -> tuple[list[Staged], l
     return strengths, sat
 
 
-def strength_groups(c) -> dict[tuple[int, ...], int]:
-    """Distinct non-empty ``rules_for(o, s)`` tuples → group id (first-seen order)."""
-    groups: dict[tuple[int, ...], int] = {}
-    for o in range(len(c.output_names)):
-        for s in sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0}):
-            rules = c.rules_for(o, s)
-            if rules not in groups:
-                groups[rules] = len(groups)
-    return groups
-
-
 def clamp_needed(c, o: int) -> bool:
     """Whether the output clamp of W9 / C12 can ever act for output ``o``.
 
@@ -211,62 +172,6 @@ def finish_output(p: Pipeline, c, o: int, q: Staged, negative: Staged, zero: Sta
         clamp_output(c, o, qv, neg, z), name=f"out_{name}", shape=shape_of(c.output_formats[o])
     )
     return Staged(out, stage + 1, f"out_{name}")
-
-
-class SparseWindows:
-    """Per input, the window of ``width[i]`` consecutive sets that holds every non-zero
-    membership of any input word (``first[i][word]`` = its first set), and the rule of each
-    set combination. Built only when every rule names a set for every input, no two rules
-    share their antecedents, and the windows are narrow (``combos`` < rules / 2)."""
-
-    def __init__(self, c, widths, firsts, rule_at):
-        self.widths = widths
-        self.firsts = firsts
-        self.rule_at = rule_at
-        self.combos = []
-        n = len(widths)
-
-        def walk(i, prefix):
-            if i == n:
-                self.combos.append(tuple(prefix))
-                return
-            for d in range(widths[i]):
-                walk(i + 1, [*prefix, d])
-
-        walk(0, [])
-        self.base_bits = [
-            max(0, (len(c.membership_rom[i][0]) - widths[i]).bit_length()) for i in range(n)
-        ]
-
-    def rule_for(self, bases, offsets):
-        return self.rule_at.get(tuple(b + d for b, d in zip(bases, offsets, strict=True)))
-
-
-def sparse_windows(c) -> SparseWindows | None:
-    """:class:`SparseWindows` for ``c`` if the sparse evaluation applies, else ``None``."""
-    ante = c.antecedents
-    if c.and_method != "min" or (ante < 0).any():
-        return None
-    rule_at = {}
-    for r, row in enumerate(ante.tolist()):
-        key = tuple(int(v) for v in row)
-        if key in rule_at:
-            return None
-        rule_at[key] = r
-    widths, firsts = [], []
-    for rom in c.membership_rom:
-        n_sets = rom.shape[1]
-        nz = rom > 0
-        any_nz = nz.any(axis=1)
-        lo = np.where(any_nz, nz.argmax(axis=1), 0)
-        hi = np.where(any_nz, n_sets - 1 - nz[:, ::-1].argmax(axis=1), 0)
-        width = int((hi - lo + 1)[any_nz].max(initial=1))
-        widths.append(width)
-        firsts.append(np.minimum(lo, n_sets - width).astype(np.int64))
-    combos = int(np.prod(widths))
-    if combos * 2 >= len(ante):
-        return None
-    return SparseWindows(c, widths, firsts, rule_at)
 
 
 def build_sparse_front_end(m: Module, p: Pipeline, c, x_ports, sw: SparseWindows):

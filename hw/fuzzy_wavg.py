@@ -15,11 +15,11 @@ per-rule coefficient vectors are equal or opposite (``dW3R = -dW1R`` in the pape
 numerator and one divider, the sign being applied per output before its clamp.
 
 Handshake: the last stage feeds a :class:`hw.skid.SkidBuffer` whose registered ``i.ready`` is
-the pipeline enable ``en`` (every stage advances at once, ``s_ready = en``): ``en`` is one
-flip-flop driving the clock enables of the whole datapath (no logic between ``m_ready`` and
-them, so a consumer's ready never lands on that high fan-out net), and ``m_valid``, ``m_*``
-and ``s_ready`` are registers (no combinational path from ``m_ready`` to ``s_ready`` or
-``m_valid``). A stall holds every stage; the skid register catches the result that was
+the pipeline enable ``en`` (every stage advances at once, ``i.ready = en``): ``en`` is one
+flip-flop driving the clock enables of the whole datapath (no logic between ``o.ready`` and
+them, so a consumer's ready never lands on that high fan-out net), and ``o.valid``,
+``o.payload`` and ``i.ready`` are registers (no combinational path from ``o.ready`` to
+``i.ready`` or ``o.valid``). A stall holds every stage; the skid register catches the result that was
 already on its way. Synchronous reset clears the valid bits only.
 """
 
@@ -28,76 +28,20 @@ from __future__ import annotations
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
 
+from golden.names import NO_RULE_FIRED, saturated_name
 from hw.divider import divide_pipelined
 from hw.fuzzy_common import (
     build_front_end,
     build_sparse_front_end,
     check_supported,
     finish_output,
-    result_layout,
-    sparse_windows,
     stream_signature,
-    strength_groups,
 )
-from hw.pipeline import Pipeline, Staged, discard, share_pair_sums
+from hw.pipeline import Pipeline, Staged
+from hw.plans import WavgPlan, share_pair_sums
 from hw.skid import SkidBuffer
 
-__all__ = ["WavgPlan", "FuzzyWavgCore"]
-
-
-class WavgPlan:
-    """Which sums, products and dividers the constants need (pure Python, no HDL)."""
-
-    def __init__(self, c):
-        self.groups = strength_groups(c)  # rule tuple -> gid
-        self.products: dict[tuple[int, int], int] = {}  # (gid, |centroid|) -> pid
-        keys: dict[tuple, int] = {}
-        self.bases: list[list[tuple[int, int]]] = []  # base -> [(pid, sign)]
-        self.output_base: list[tuple[int, int]] = []  # output -> (base, sign)
-        self.base_rep: list[tuple[int, int]] = []  # base -> (first output, its sign)
-        for o in range(len(c.output_names)):
-            terms: dict[int, int] = {}
-            for s in sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0}):
-                value = int(c.centroid_raw[o][s])
-                if value:
-                    terms[self.groups[c.rules_for(o, s)]] = value
-            key = tuple(sorted(terms.items()))
-            sign = -1 if key and key[0][1] < 0 else 1
-            key = tuple((g, sign * v) for g, v in key)
-            if key not in keys:
-                keys[key] = len(self.bases)
-                self.base_rep.append((o, sign))
-                base_terms = []
-                for g, v in key:
-                    pid = self.products.setdefault((g, abs(v)), len(self.products))
-                    base_terms.append((pid, 1 if v > 0 else -1))
-                self.bases.append(base_terms)
-            self.output_base.append((keys[key], sign))
-        #: quotient bits: |num| <= den * max|centroid| (a weighted mean of the centroids)
-        biggest = max((abs(int(v)) for arr in c.centroid_raw for v in arr), default=1)
-        self.q_bits = max(1, biggest.bit_length())
-        self.sparse = sparse_windows(c)
-
-    def coefficient(self, c, base: int, rule: int) -> int:
-        """Base numerator's coefficient of ``rule`` (a signed centroid_raw value)."""
-        o, sign = self.base_rep[base]
-        return sign * int(c.centroid_raw[o][int(c.consequents[rule, o])])
-
-    def summary(self) -> dict[str, object]:
-        if self.sparse is not None:
-            combos = len(self.sparse.combos)
-            return {
-                "front_end": "sparse",
-                "combos": combos,
-                "multipliers": combos * len(self.bases),
-                "dividers": len(self.bases),
-            }
-        return {
-            "front_end": "dense",
-            "groups": len(self.groups),
-            "multipliers": len(self.products),
-            "dividers": len(self.bases),
-        }
+__all__ = ["FuzzyWavgCore"]
 
 
 def _signed_tree(p: Pipeline, terms: list[tuple[Staged, int]], *, name: str):
@@ -136,10 +80,10 @@ def _signed_tree(p: Pipeline, terms: list[tuple[Staged, int]], *, name: str):
 class FuzzyWavgCore(wiring.Component):
     """``wavg`` core for one spec + fixed config (``constants`` from golden.fixed).
 
-    Ports (see :func:`hw.fuzzy_common.stream_signature`): ``s_valid``, ``s_ready``,
-    ``s_<input>`` (input format); ``m_valid``, ``m_ready``, ``m_<output>`` (output format),
-    ``m_<input>_saturated``, ``m_no_rule_fired``. ``latency`` = clocks from an accepted
-    input to its ``m_valid`` when never stalled; ``ii = 1``.
+    Ports (:func:`hw.fuzzy_common.stream_signature`): ``i`` (payload: the raw input words)
+    and ``o`` (payload: raw outputs, ``<input>_saturated``, ``no_rule_fired``), streams of
+    ``amaranth.lib.stream``. ``latency`` = clocks from an accepted input to its ``o.valid``
+    when never stalled, ``ii = 1``: from :class:`hw.plans.WavgPlan`, checked while building.
     """
 
     def __init__(self, *, constants):
@@ -149,26 +93,38 @@ class FuzzyWavgCore(wiring.Component):
         check_supported(c)
         self.constants = c
         self.plan = WavgPlan(c)
-        self.ii = 1
+        self.latency, self.ii = self.plan.latency, self.plan.ii
         super().__init__(stream_signature(c))
-        dry = Module()
-        self.latency = self._build(dry)
-        discard(dry)
 
-    def _build(self, m: Module) -> int:
+    def _build(self, m: Module) -> None:
+        """Sums (dense or sparse front end) -> dividers -> outputs -> skid buffer."""
         c, plan = self.constants, self.plan
-        m.submodules.out_skid = skid = SkidBuffer(shape=result_layout(c))
+        m.submodules.out_skid = skid = SkidBuffer(shape=self.o.payload.shape())
         en = skid.i.ready
-        m.d.comb += self.s_ready.eq(en)
+        m.d.comb += self.i.ready.eq(en)
         p = Pipeline(m, en)
-        x = [getattr(self, f"s_{n}") for n in c.input_names]
-        d_bits = c.denominator_bits
+        x = [self.i.payload[n] for n in c.input_names]
         if plan.sparse is not None:
             den, nums, sat = self._sparse_sums(m, p, x)
         else:
             den, nums, sat = self._dense_sums(m, p, x)
+        quotients = self._quotients(p, den, nums)
+        last = self._outputs(m, p, skid.i.payload, den, quotients, sat)
+        valid = self.i.valid
+        for k in range(last):
+            nxt = Signal(name=f"valid_s{k + 1}")
+            with m.If(en):
+                m.d.sync += nxt.eq(valid)
+            valid = nxt
+        m.d.comb += skid.i.valid.eq(valid)
+        wiring.connect(m, skid.o, wiring.flipped(self.o))
+        if last + 1 != plan.latency:  # + the skid buffer's output register
+            raise AssertionError(f"wavg core: built latency {last + 1}, plan {plan.latency}")
 
-        q_bits = plan.q_bits
+    def _quotients(self, p: Pipeline, den: Staged, nums) -> list[tuple[Staged, Staged]]:
+        """Per base numerator: ``|num|`` and its sign registered, then the pipelined divider
+        (``q_bits + 3`` stages): ``(quotient, negative)``."""
+        c, q_bits, d_bits = self.constants, self.plan.q_bits, self.constants.denominator_bits
         quotients = []
         for b, (num, tsign) in enumerate(nums):
             neg = num.value < 0
@@ -187,7 +143,12 @@ class FuzzyWavgCore(wiring.Component):
                 name=f"div{b}",
             )
             quotients.append((q, neg_s))
+        return quotients
 
+    def _outputs(self, m: Module, p: Pipeline, result, den, quotients, sat) -> int:
+        """Sign, clamp and midpoint per output (W9), the flags, all aligned to the last
+        stage and driven onto ``result`` (the skid buffer's input); returns that stage."""
+        c, plan = self.constants, self.plan
         zero = p.comb(lambda d: d == 0, den, name="den_zero")
         outs = []
         for o, (b, sign) in enumerate(plan.output_base):
@@ -196,25 +157,12 @@ class FuzzyWavgCore(wiring.Component):
                 neg = p.comb(lambda v: ~v, neg, name=f"neg_o{o}")
             outs.append(finish_output(p, c, o, q, neg, zero))
         last = max(s.stage for s in outs)
-        result = skid.i.payload
         for o, name in enumerate(c.output_names):
             m.d.comb += result[name].eq(p.at(outs[o], last))
         for i, name in enumerate(c.input_names):
-            m.d.comb += result[f"{name}_saturated"].eq(p.at(sat[i], last))
-        m.d.comb += result.no_rule_fired.eq(p.at(zero, last))
-
-        valid = self.s_valid
-        for k in range(last):
-            nxt = Signal(name=f"valid_s{k + 1}")
-            with m.If(en):
-                m.d.sync += nxt.eq(valid)
-            valid = nxt
-        m.d.comb += [skid.i.valid.eq(valid), skid.o.ready.eq(self.m_ready)]
-        m.d.comb += self.m_valid.eq(skid.o.valid)
-        for name in [*c.output_names, *(f"{n}_saturated" for n in c.input_names)]:
-            m.d.comb += getattr(self, f"m_{name}").eq(skid.o.payload[name])
-        m.d.comb += self.m_no_rule_fired.eq(skid.o.payload.no_rule_fired)
-        return last + 1  # + the skid buffer's output register
+            m.d.comb += result[saturated_name(name)].eq(p.at(sat[i], last))
+        m.d.comb += result[NO_RULE_FIRED].eq(p.at(zero, last))
+        return last
 
     def _dense_sums(self, m, p, x):
         """All rules: den, one sum per distinct group, products, signed sums per base."""

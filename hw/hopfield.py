@@ -28,13 +28,13 @@ Back to back with ``o.ready`` high, a vector takes I + 2 clocks (sync), I*N + 2 
 
 from __future__ import annotations
 
-from amaranth.hdl import Cat, Const, Module, Mux, Signal, signed, unsigned
-from amaranth.lib import data, stream, wiring
-from amaranth.lib.wiring import In, Out
+from amaranth.hdl import Cat, Const, Module, Mux, Signal, signed
+from amaranth.lib import data, wiring
 
 from golden.hopfield import TERNARY_CODE, hopfield_weights
 from golden.hopfield_spec import HopfieldSpec
 from golden.names import clean_identifier
+from hw.payload import hopfield_payload_layouts, stream_core_signature
 
 __all__ = ["HopfieldCore", "build_hopfield_core", "core_layouts", "core_name"]
 
@@ -60,20 +60,9 @@ def _is_neg(c):
 
 
 def core_layouts(spec: HopfieldSpec) -> tuple[data.StructLayout, data.StructLayout]:
-    """(input, output) payload layouts of the core for ``spec`` (fields LSB first)."""
-    n = spec.neurons
-    inputs = data.StructLayout({"vector": unsigned(2 * n), "mode": unsigned(1)})
-    outputs = data.StructLayout(
-        {
-            "state": unsigned(2 * n),
-            "iterations": unsigned(spec.max_iterations.bit_length()),
-            "converged": unsigned(1),
-            "repaint": unsigned(n),
-            "white": unsigned(n),
-            "input_invalid": unsigned(1),
-        }
-    )
-    return inputs, outputs
+    """(input, output) payload layouts of the core for ``spec`` (fields LSB first; defined
+    once in :func:`golden.vectors.layout.hopfield_layouts`)."""
+    return hopfield_payload_layouts(spec)
 
 
 def core_name(spec: HopfieldSpec) -> str:
@@ -101,12 +90,7 @@ class HopfieldCore(wiring.Component):
         bound = int(abs(self.weights).sum(axis=1).max())  # largest |net input|
         self.net_shape = signed(max(bound, 1).bit_length() + 1)
         self.input_layout, self.output_layout = core_layouts(spec)
-        super().__init__(
-            {
-                "i": In(stream.Signature(self.input_layout)),
-                "o": Out(stream.Signature(self.output_layout)),
-            }
-        )
+        super().__init__(stream_core_signature(self.input_layout, self.output_layout))
 
     @property
     def spec(self) -> HopfieldSpec:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 from amaranth.hdl import Module, Shape, Signal, Value, unsigned
 
-__all__ = ["Staged", "Pipeline", "width_for", "discard", "share_pair_sums"]
+__all__ = ["Staged", "Pipeline", "width_for"]
 
 
 @dataclass(eq=False)
@@ -109,46 +109,3 @@ class Pipeline:
 def width_for(max_value: int) -> Shape:
     """Unsigned shape that holds ``0..max_value``."""
     return unsigned(max(1, int(max_value).bit_length()))
-
-
-def discard(m: Module) -> None:
-    """Mark a module built only to measure it (e.g. its latency) as deliberately unused."""
-    m._MustUse__used = True
-    subs = [s for s, _ in m._named_submodules.values()] + [s for s, _ in m._anon_submodules]
-    for sub in subs:
-        if hasattr(sub, "_MustUse__used"):
-            sub._MustUse__used = True
-
-
-def share_pair_sums(groups: list[tuple[int, ...]]) -> tuple[list[tuple[int, int]], list[list[int]]]:
-    """Common-subexpression elimination for many sums over subsets of the same terms.
-
-    ``groups`` are tuples of term ids ``0..n-1``. Greedily, the pair of ids that occurs in
-    most groups (at least two) becomes a new id ``n, n+1, ...`` (its sum), replacing the pair
-    in every group holding both. Returns the new ids' ``(a, b)`` pairs in creation order and
-    each group's remaining ids. Deterministic (ties broken by the smallest pair).
-    """
-    work = [sorted(set(g)) for g in groups]
-    next_id = 1 + max((i for g in work for i in g), default=-1)
-    pairs: list[tuple[int, int]] = []
-    while True:
-        counts: dict[tuple[int, int], int] = {}
-        for g in work:
-            for i in range(len(g)):
-                for j in range(i + 1, len(g)):
-                    key = (g[i], g[j])
-                    counts[key] = counts.get(key, 0) + 1
-        if not counts:
-            break
-        best = min(counts, key=lambda k: (-counts[k], k))
-        if counts[best] < 2:
-            break
-        a, b = best
-        pairs.append(best)
-        for g in work:
-            if a in g and b in g:
-                g.remove(a)
-                g.remove(b)
-                g.append(next_id)
-        next_id += 1
-    return pairs, work

@@ -33,19 +33,19 @@ def _c_name(text: str) -> str:
 def fuzzy_core_register_map(spec, config):
     """The register map ``make rtl`` generates for this spec + config (same name, same ID)."""
     from golden.fixed import build_constants
-    from hw.build import _module_name, make_fuzzy_core
+    from hw.build import _module_name
+    from hw.plans import plan_for
     from hw.regmap import fuzzy_register_map
 
     constants = build_constants(spec, config)
-    core = make_fuzzy_core(constants)
-    core._MustUse__silence = True  # built only for its latency (INFO register), not elaborated
+    plan = plan_for(constants)  # the schedule (LATENCY / II registers): no core is built
     return fuzzy_register_map(
         constants,
         core=_module_name(config.name),
         spec_sha256=spec.source_sha256,
         config_sha256=config.source_sha256,
-        latency=core.latency,
-        ii=core.ii,
+        latency=plan.latency,
+        ii=plan.ii,
     )
 
 
@@ -57,7 +57,7 @@ def render_ps_binding(rmap, input_layout: WordLayout, expected_layout: WordLayou
     flag_fields = {f.name: f for f in flags.fields}
     in_rows = []
     for f in input_layout.fields:
-        reg = by_signal.get(f"s_{f.name}")
+        reg = by_signal.get(f"i.{f.name}")
         if reg is None:
             raise UserError(f"{rmap.core}: no IN_* register for vector input field {f.name!r}")
         in_rows.append(
@@ -65,7 +65,7 @@ def render_ps_binding(rmap, input_layout: WordLayout, expected_layout: WordLayou
         )
     exp_rows = []
     for f in expected_layout.fields:
-        reg = by_signal.get(f"m_{f.name}")
+        reg = by_signal.get(f"o.{f.name}")
         if reg is not None:
             row = f"{p}_{reg.name}_OFFSET, 0u, {f.width}u, {int(f.signed)}u"
         elif _c_name(f.name) in flag_fields:

@@ -311,7 +311,7 @@ def fuzzy_register_map(
                 base_in + 4 * i,
                 f"Input {name}: raw {fmt} word in bits [{fmt.width - 1}:0] (upper bits ignored).",
                 (Field("RAW", 0, fmt.width, "rw", f"{fmt} raw word", fmt=fmt),),
-                signal=f"s_{name}",
+                signal=f"i.{name}",
             )
         )
     base_out = base_in + ((4 * n_in + 0x1F) // 0x20) * 0x20
@@ -323,7 +323,7 @@ def fuzzy_register_map(
                 f"Output {name}: raw {fmt} word, {'sign' if fmt.signed else 'zero'}-extended "
                 "to 32 bits.",
                 (Field("RAW", 0, 32, "ro", f"{fmt} raw word, extended", fmt=fmt),),
-                signal=f"m_{name}",
+                signal=f"o.{name}",
             )
         )
     last = max(r.offset for r in regs)

@@ -58,6 +58,7 @@ __all__ = [
     "render_selftest_top",
     "selftest_for_set",
     "selftest_register_map",
+    "check_fit",
     "stream_ports",
     "write_selftest_rtl",
 ]
@@ -121,30 +122,32 @@ class _Ports:
     out_fields: dict
 
 
-def stream_ports(core, input_layout: WordLayout, expected_layout: WordLayout) -> _Ports:
-    """The core's handshake signals and its field values, by the layouts' names; a missing
-    field or one of another width raises ValueError naming it."""
-    if hasattr(core, "s_valid"):
-        ins = {n: getattr(core, f"s_{n}", None) for n in input_layout.names}
-        outs = {n: getattr(core, f"m_{n}", None) for n in expected_layout.names}
-        valid_ready = (core.s_valid, core.s_ready, core.m_valid, core.m_ready)
-    elif hasattr(core, "i") and hasattr(core, "o"):
-        ins = {n: getattr(core.i.payload, n, None) for n in input_layout.names}
-        outs = {n: getattr(core.o.payload, n, None) for n in expected_layout.names}
-        valid_ready = (core.i.valid, core.i.ready, core.o.valid, core.o.ready)
-    else:
-        raise ValueError(f"{core!r}: neither s_*/m_* stream ports nor i/o streams")
-    for kind, layout, found in (("input", input_layout, ins), ("output", expected_layout, outs)):
+def check_fit(signature, input_layout: WordLayout, expected_layout: WordLayout) -> None:
+    """Refuse (ValueError naming the field) a core signature whose ``i`` / ``o`` payloads
+    lack a field of the vector layouts or hold it in another width. Takes the signature, so
+    a caller can check before it builds the core (nothing built is left unused)."""
+    members = getattr(signature, "members", {})
+    if "i" not in members or "o" not in members:
+        raise ValueError(f"{signature!r}: no i / o stream ports")
+    for kind, port, layout in (("input", "i", input_layout), ("output", "o", expected_layout)):
+        payload = dict(members[port].signature.members["payload"].shape)
         for f in layout.fields:
-            port = found[f.name]
-            if port is None:
+            if f.name not in payload:
                 raise ValueError(f"core has no {kind} field {f.name!r} (vector layout)")
-            width = len(Value.cast(port))
+            width = payload[f.name].shape.width
             if width != f.width:
                 raise ValueError(
                     f"core {kind} field {f.name!r} is {width} bits, the vectors have {f.width}"
                 )
-    return _Ports(valid_ready[0], valid_ready[1], ins, valid_ready[2], valid_ready[3], outs)
+
+
+def stream_ports(core, input_layout: WordLayout, expected_layout: WordLayout) -> _Ports:
+    """The core's handshake signals and its field values, by the layouts' names (checked by
+    :func:`check_fit` first)."""
+    check_fit(core.signature, input_layout, expected_layout)
+    ins = {n: core.i.payload[n] for n in input_layout.names}
+    outs = {n: core.o.payload[n] for n in expected_layout.names}
+    return _Ports(core.i.valid, core.i.ready, ins, core.o.valid, core.o.ready, outs)
 
 
 class SelfTest(wiring.Component):
@@ -164,12 +167,7 @@ class SelfTest(wiring.Component):
         self._core = core
         self._vectors = vectors
         self._autostart = autostart
-        try:
-            self._ports = stream_ports(core, vectors.input_layout, vectors.expected_layout)
-        except ValueError:
-            # neither object will be elaborated: no "created but never used" warning
-            self._MustUse__silence = core._MustUse__silence = True
-            raise
+        self._ports = stream_ports(core, vectors.input_layout, vectors.expected_layout)
         super().__init__(
             {
                 "start": In(1),
@@ -451,17 +449,17 @@ def selftest_for_set(vector_dir, out_dir, *, check_hashes: bool = True) -> dict[
     """Self-test RTL for the set in ``vector_dir`` around the core its spec (+ config)
     describes: module ``octofuzz_selftest_<set>`` (see :func:`write_selftest_rtl`)."""
     from golden.vectors import load_sources
+    from hw.build import core_signature, make_core
 
     manifest, spec, config = load_sources(vector_dir, check_hashes=check_hashes)
     if manifest["kind"] == "fuzzy":
         from golden.fixed import build_constants
-        from hw.build import make_fuzzy_core
 
-        core = make_fuzzy_core(build_constants(spec, config))
+        source = build_constants(spec, config)
     else:
-        from hw.hopfield import build_hopfield_core
-
-        core = build_hopfield_core(spec)
+        source = spec
     vectors = load_vectors(vector_dir, check_hashes=check_hashes)
+    check_fit(core_signature(source), vectors.input_layout, vectors.expected_layout)
+    core = make_core(source)
     base = clean_identifier(vectors.set_name.lower(), digit_first=True)
     return write_selftest_rtl(core, vectors, out_dir, name=f"octofuzz_selftest_{base}")

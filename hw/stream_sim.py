@@ -13,6 +13,8 @@ import random
 import numpy as np
 from amaranth.sim import Simulator
 
+from golden.names import NO_RULE_FIRED, saturated_name
+
 __all__ = ["run_stream"]
 
 
@@ -32,9 +34,9 @@ def run_stream(
     x_raw = np.asarray(x_raw, dtype=np.int64)
     n = x_raw.shape[0]
     rng = random.Random(seed)
-    ins = [getattr(core, f"s_{name}") for name in c.input_names]
-    outs = [getattr(core, f"m_{name}") for name in c.output_names]
-    sats = [getattr(core, f"m_{name}_saturated") for name in c.input_names]
+    ins = [core.i.payload[name] for name in c.input_names]
+    outs = [core.o.payload[name] for name in c.output_names]
+    sats = [core.o.payload[saturated_name(name)] for name in c.input_names]
     got_out, got_sat, got_nrf, acc_cyc, out_cyc = [], [], [], [], []
     limit = max_cycles or (n * (getattr(core, "ii", 1) + 4) * 4 + 200 + 4 * core.latency)
     state = {"cycles": 0}
@@ -50,18 +52,18 @@ def run_stream(
                 valid = True
                 for port, v in zip(ins, x_raw[sent].tolist(), strict=True):
                     ctx.set(port, int(v))
-            ctx.set(core.s_valid, valid)
+            ctx.set(core.i.valid, valid)
             ready = rng.random() >= stall
-            ctx.set(core.m_ready, ready)
+            ctx.set(core.o.ready, ready)
             # sample the handshake before the edge
-            s_ready = ctx.get(core.s_ready)
-            m_valid = ctx.get(core.m_valid)
-            if m_valid and ready:
+            i_ready = ctx.get(core.i.ready)
+            o_valid = ctx.get(core.o.valid)
+            if o_valid and ready:
                 got_out.append([ctx.get(p) for p in outs])
                 got_sat.append([ctx.get(p) for p in sats])
-                got_nrf.append(ctx.get(core.m_no_rule_fired))
+                got_nrf.append(ctx.get(core.o.payload[NO_RULE_FIRED]))
                 out_cyc.append(cycle)
-            accepted = valid and s_ready
+            accepted = valid and i_ready
             await ctx.tick()
             if accepted:
                 acc_cyc.append(cycle)

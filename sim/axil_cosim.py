@@ -58,7 +58,7 @@ def _reg_name(text: str) -> str:
 
 
 def write_axil_tb_config(
-    spec, config_path: Path, constants, core, regmap, x_raw: np.ndarray, path: Path
+    spec, config_path: Path, constants, regmap, x_raw: np.ndarray, path: Path
 ) -> Path:
     """Bench configuration for :mod:`sim.tb_axil_fuzzy`."""
     c = constants
@@ -222,7 +222,8 @@ def run_axil_cosim(
     spec_arg, config_path, x_raw: np.ndarray, *, work_dir: Path, check: bool = True
 ) -> CocotbResults:
     """Emit the AXI4-Lite top for ``config_path`` into ``work_dir`` and run its benches."""
-    from hw.build import build_rtl, make_fuzzy_core
+    from hw.build import build_rtl
+    from hw.plans import plan_for
     from hw.regmap import fuzzy_register_map
 
     work_dir = Path(work_dir)
@@ -231,17 +232,17 @@ def run_axil_cosim(
     constants = build_constants(spec, config)
     rtl = build_rtl(spec_arg, [str(config_path)], [], work_dir / "rtl")
     built = next(cb for cb in rtl.cores if cb.kind == "fuzzy")
-    core = make_fuzzy_core(constants)
+    plan = plan_for(constants)  # the schedule (LATENCY / II registers): no core is built
     regmap = fuzzy_register_map(
         constants,
         core=built.name,
         spec_sha256=spec.source_sha256,
         config_sha256=config.source_sha256,
-        latency=core.latency,
-        ii=core.ii,
+        latency=plan.latency,
+        ii=plan.ii,
     )
     cfg = write_axil_tb_config(
-        spec, Path(config_path), constants, core, regmap, x_raw, work_dir / "axil.json"
+        spec, Path(config_path), constants, regmap, x_raw, work_dir / "axil.json"
     )
     bus = bus_config(
         regmap, magic=MAGIC, runs=fuzzy_runs(constants, regmap, x_raw[:4]), work_dir=work_dir

@@ -6,8 +6,9 @@ through :func:`sim.runner.run_cocotb` (cached per RTL hash) and runs the cocotb 
 :func:`closed_loop_with_rtl` of this module. That test is the same loop as
 :func:`sim.closed_loop.run_closed_loop` with the same codec as the fixed-point loop
 (:class:`sim.closed_loop_fixed.FixedCodec`): each control step it quantises the
-measurement, sends one word on the core's input stream (``s_valid``/``s_ready``), waits
-for the output word (``m_valid``/``m_ready``), decodes it and applies it to the plant.
+measurement, sends one word on the core's input stream (``i__valid`` / ``i__ready``,
+``i__payload``), waits for the output word (``o__valid`` / ``o__ready``), decodes it
+(payloads: :func:`golden.vectors.layout.fuzzy_layouts`) and applies it to the plant.
 The trajectory and every raw word (inputs, outputs, flags) come back in an ``.npz``.
 
 Environment of the cocotb test: ``OCTOFUZZ_CL_JOB`` = path of a JSON job file (spec,
@@ -26,7 +27,6 @@ from pathlib import Path
 import numpy as np
 
 from golden.atomic_write import atomic_path
-from golden.errors import UserError
 
 __all__ = ["build_core", "run_rtl_loop", "closed_loop_with_rtl", "trace_to_npz", "trace_from_npz"]
 
@@ -44,23 +44,12 @@ _TRACE_ARRAYS = (
 
 
 def build_core(spec, fixed_config):
-    """The Amaranth core for ``spec`` + config (``wavg`` now; ``centroid`` when hw/ has it)."""
+    """The Amaranth core for ``spec`` + config (:func:`hw.build.make_core`) and its constants."""
     from golden.fixed import build_constants, load_fixed_config
+    from hw.build import make_core
 
-    cfg = load_fixed_config(fixed_config, spec)
-    c = build_constants(spec, cfg)
-    if c.architecture == "wavg":
-        from hw.fuzzy_wavg import FuzzyWavgCore
-
-        return FuzzyWavgCore(constants=c), c
-    try:
-        from hw.fuzzy_centroid import FuzzyCentroidCore
-    except ImportError:
-        raise UserError(
-            f"{fixed_config}: architecture: no RTL core for 'centroid' in hw/ yet; "
-            "use a wavg config (golden/configs/paper-q-wavg.toml)"
-        ) from None
-    return FuzzyCentroidCore(constants=c), c
+    c = build_constants(spec, load_fixed_config(fixed_config, spec))
+    return make_core(c), c
 
 
 def trace_to_npz(path, trace, raw_columns, raw_rows) -> None:
@@ -187,13 +176,12 @@ except ImportError:  # pragma: no cover
 
 if cocotb is not None:
 
-    def _to_signed(value: int, width: int) -> int:
-        return value - (1 << width) if value >> (width - 1) else value
-
     @cocotb.test()
     async def closed_loop_with_rtl(dut):
         """One closed-loop run, the DUT computing every control step."""
+        from golden.names import NO_RULE_FIRED, saturated_name
         from golden.spec_loader import load_spec
+        from golden.vectors.layout import fuzzy_layouts
         from sim.closed_loop import ClosedLoop, config_from_dict
         from sim.closed_loop_controllers import FuzzyFixedController
 
@@ -205,14 +193,10 @@ if cocotb is not None:
         )
         ctrl.reset(batch=1, period_s=cfg.control_period_s)
         c = ctrl.codec.constants
-        in_ports = [getattr(dut, f"s_{n}") for n in c.input_names]
-        in_widths = [f.width for f in c.input_formats]
-        out_ports = [getattr(dut, f"m_{n}") for n in c.output_names]
-        out_fmts = c.output_formats
-        sat_ports = [getattr(dut, f"m_{n}_saturated") for n in c.input_names]
+        in_layout, out_layout = fuzzy_layouts(c)
 
-        dut.s_valid.value = 0
-        dut.m_ready.value = 1
+        dut.i__valid.value = 0
+        dut.o__ready.value = 1
         dut.rst.value = 1
         Clock(dut.clk, 10, unit="ns").start(start_high=False)
         for _ in range(3):
@@ -225,37 +209,30 @@ if cocotb is not None:
             m = loop.measure()
             x_raw = ctrl.encode(m)
             await FallingEdge(dut.clk)
-            for port, width, v in zip(in_ports, in_widths, x_raw[0], strict=True):
-                port.value = int(v) & ((1 << width) - 1)
-            dut.s_valid.value = 1
-            while True:  # the word transfers at the rising edge where s_ready is high
+            values = dict(zip(c.input_names, x_raw[0].tolist(), strict=True))
+            dut.i__payload.value = in_layout.pack_word(values)
+            dut.i__valid.value = 1
+            while True:  # the word transfers at the rising edge where i__ready is high
                 await ReadOnly()
-                accepted = int(dut.s_ready.value) == 1
+                accepted = int(dut.i__ready.value) == 1
                 await RisingEdge(dut.clk)
                 if accepted:
                     break
             await FallingEdge(dut.clk)
-            dut.s_valid.value = 0
+            dut.i__valid.value = 0
             for _ in range(100000):
                 await ReadOnly()
-                if int(dut.m_valid.value) == 1:
+                if int(dut.o__valid.value) == 1:
                     break
                 await RisingEdge(dut.clk)
             else:
                 raise AssertionError("core produced no output within 100000 clocks")
-            y_raw = np.array(
-                [
-                    [
-                        _to_signed(int(p.value), f.width) if f.signed else int(p.value)
-                        for p, f in zip(out_ports, out_fmts, strict=True)
-                    ]
-                ],
-                dtype=np.int64,
-            )
-            sat = np.array([[int(p.value) for p in sat_ports]], dtype=bool)
-            nrf = np.array([int(dut.m_no_rule_fired.value)], dtype=bool)
+            out = out_layout.unpack_word(int(dut.o__payload.value))
+            y_raw = np.array([[out[n] for n in c.output_names]], dtype=np.int64)
+            sat = np.array([[out[saturated_name(n)] for n in c.input_names]], dtype=bool)
+            nrf = np.array([out[NO_RULE_FIRED]], dtype=bool)
             flags = ctrl.codec.flags(sat, nrf)
-            await RisingEdge(dut.clk)  # m_ready is high: the output word transfers here
+            await RisingEdge(dut.clk)  # o__ready is high: the output word transfers here
             ctrl.record(m.t_s, x_raw, y_raw, flags)
             loop.apply(ctrl.decode(y_raw))
         log = ctrl.log()

@@ -25,7 +25,7 @@ from collections.abc import Callable
 from importlib import resources
 
 from amaranth.back import rtlil
-from amaranth.hdl import Cat, Const, Instance, Module, Signal
+from amaranth.hdl import Const, Instance, Module, Signal, Value
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -78,8 +78,12 @@ class FormalDut(wiring.Component):
         self.stub = stub
         self.bus = make_bus(stub)
         members = dict(self.bus.signature.members)
-        for name, member in stub.signature.members.items():
-            members[f"f_core_{name}"] = (In if member.flow == Out else Out)(member.shape)
+        #: the stub's ports as ``f_core_<path>`` (``f_core_i__valid``, ``f_core_o__payload``)
+        self._stub_ports = []
+        for path, member, value in stub.signature.flatten(stub):
+            name = "f_core_" + "__".join(map(str, path))
+            members[name] = (In if member.flow == Out else Out)(member.shape)
+            self._stub_ports.append((name, member.flow, value))
         super().__init__(wiring.Signature(members))
 
     def elaborate(self, platform):
@@ -88,9 +92,9 @@ class FormalDut(wiring.Component):
         for name, member in self.bus.signature.members.items():
             outer, inner = getattr(self, name), getattr(self.bus, name)
             m.d.comb += inner.eq(outer) if member.flow == In else outer.eq(inner)
-        for name, member in self.stub.signature.members.items():
-            outer, inner = getattr(self, f"f_core_{name}"), getattr(self.stub, name)
-            m.d.comb += inner.eq(outer) if member.flow == Out else outer.eq(inner)
+        for name, flow, inner in self._stub_ports:
+            outer = getattr(self, name)
+            m.d.comb += inner.eq(outer) if flow == Out else outer.eq(inner)
         return m
 
 
@@ -292,8 +296,8 @@ def _core_side(m: Module, p: dict, constants, *, check_input: bool):
     """The stub's assumptions (a legal core) and, with ``check_input``, the stream rules on
     what the bus top offers the core. Returns the result strobe (output handshake)."""
     clocked = _clocked(p)
-    s_valid, s_ready = p["f_core_s_valid"], p["f_core_s_ready"]
-    m_valid, m_ready = p["f_core_m_valid"], p["f_core_m_ready"]
+    s_valid, s_ready = p["f_core_i__valid"], p["f_core_i__ready"]
+    m_valid, m_ready = p["f_core_o__valid"], p["f_core_o__ready"]
     m.submodules.core = Instance(
         "stream_core_stub",
         p_IDLE_READY=1,
@@ -303,11 +307,7 @@ def _core_side(m: Module, p: dict, constants, *, check_input: bool):
         i_i_m_valid=m_valid,
         i_i_m_ready=m_ready,
     )
-    c = constants
-    results = [p[f"f_core_m_{n}"] for n in c.output_names]
-    results += [p[f"f_core_m_{n}_saturated"] for n in c.input_names]
-    results.append(p["f_core_m_no_rule_fired"])
-    out_payload = Cat(*results)
+    out_payload = Value.cast(p["f_core_o__payload"])
     m.submodules.core_out = Instance(
         "stream_handshake",
         p_WIDTH=len(out_payload),
@@ -318,7 +318,7 @@ def _core_side(m: Module, p: dict, constants, *, check_input: bool):
         i_i_payload=out_payload,
     )
     if check_input:
-        in_payload = Cat(*[p[f"f_core_s_{n}"] for n in c.input_names])
+        in_payload = Value.cast(p["f_core_i__payload"])
         m.submodules.core_in = Instance(
             "stream_handshake",
             p_WIDTH=len(in_payload),
@@ -357,8 +357,8 @@ def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result
                 **rd,
                 i_i_rd_clean=w["rd_clean"],
             )
-        if reg.signal is not None and reg.signal.startswith("m_"):
-            name = reg.signal.removeprefix("m_")
+        if reg.signal is not None and reg.signal.startswith("o."):
+            name = reg.signal.removeprefix("o.")
             fmt = c.output_formats[c.output_names.index(name)]
             m.submodules[f"out_{tag}"] = Instance(
                 "axil_ro_result",
@@ -368,7 +368,7 @@ def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result
                 **_clocked(p),
                 **rd,
                 i_i_result=result,
-                i_i_value=p[f"f_core_{reg.signal}"],
+                i_i_value=p["f_core_o__payload"][name],
                 i_i_rd_quiet=w["rd_quiet"],
             )
     status, ctrl = rmap.by_name("STATUS"), rmap.by_name("CTRL")

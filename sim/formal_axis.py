@@ -117,7 +117,7 @@ def stream_top_tasks(
     and unchanged (same), and each beat's tlast comes out with its own result."""
     import math
 
-    from amaranth.hdl import Cat
+    from amaranth.hdl import Cat, Value
 
     from hw.axis import AxiStreamFuzzy, stream_packing
     from sim.formal_axil import CoreStub, FormalDut
@@ -149,8 +149,8 @@ def stream_top_tasks(
                 i_i_ready=ready,
                 i_i_payload=beat,
             )
-        core_s = (p["f_core_s_valid"], p["f_core_s_ready"])
-        core_m = (p["f_core_m_valid"], p["f_core_m_ready"])
+        core_s = (p["f_core_i__valid"], p["f_core_i__ready"])
+        core_m = (p["f_core_o__valid"], p["f_core_o__ready"])
         m.submodules.core = Instance(
             "stream_core_stub",
             p_MAX_INFLIGHT=inside,
@@ -160,9 +160,7 @@ def stream_top_tasks(
             i_i_m_valid=core_m[0],
             i_i_m_ready=core_m[1],
         )
-        results = [p[f"f_core_m_{n}"] for n in c.output_names]
-        flags = Cat(*[p[f"f_core_m_{n}_saturated"] for n in c.input_names])
-        results.append(Cat(flags, p["f_core_m_no_rule_fired"]))
+        results = [Value.cast(p["f_core_o__payload"])]  # outputs, flags (hw.payload)
         m.submodules.hs_core_m = Instance(
             "stream_handshake",
             p_WIDTH=len(Cat(*results)),
@@ -173,7 +171,7 @@ def stream_top_tasks(
             i_i_payload=Cat(*results),
         )
         in_fields = Cat(*[p["s_axis_tdata"][f.lsb : f.lsb + f.width] for f in packing.inputs])
-        core_in = Cat(*[p[f"f_core_s_{f.name}"] for f in packing.inputs])
+        core_in = Cat(*[p["f_core_i__payload"][f.name] for f in packing.inputs])
         s_axis = (p["s_axis_tvalid"], p["s_axis_tready"])
         m_axis = (p["m_axis_tvalid"], p["m_axis_tready"])
         out_fields = Cat(*[p["m_axis_tdata"][f.lsb : f.lsb + f.width] for f in packing.outputs])

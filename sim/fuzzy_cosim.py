@@ -2,18 +2,19 @@
 """RTL-vs-golden cosimulation of the fuzzy controller cores (both architectures).
 
 The device under test is the *emitted* SystemVerilog of the core (``hw.emit.emit_sv``, the
-same text ``make rtl`` writes), wrapped by a generated sim-only SystemVerilog module
-(``octofuzz_tbwrap``) that concatenates the core's per-word ports into one input payload
-and one output payload (``i__payload`` / ``o__payload``, valid/ready passed straight
-through), so that the generic stream benches (:mod:`sim.tb_stream_vectors`, cocotb) and the
-batched C++ harness (:mod:`sim.harness`) drive every core the same way.
+same text ``make rtl`` writes). Its ports are the ``i`` / ``o`` streams of
+:func:`hw.fuzzy_common.stream_signature` (``i__valid`` / ``i__ready`` / ``i__payload``,
+``o__valid`` / ``o__ready`` / ``o__payload``), so the generic stream benches
+(:mod:`sim.tb_stream_vectors`, cocotb) and the batched C++ harness (:mod:`sim.harness`)
+drive every core the same way.
 
-Payload layouts, first field in the low bits: in = the inputs (raw words, input formats);
-out = every output raw word (output formats), every ``<input>_saturated`` flag, then
-``no_rule_fired``. The expected payload is packed from
-:meth:`golden.fixed.FixedModel.infer_raw`, so every output bit and every flag is compared.
+Payload layouts: :func:`golden.vectors.layout.fuzzy_layouts`, the one definition the core's
+ports are made from (in = the raw input words; out = every output raw word, every
+``<input>_saturated`` flag, then ``no_rule_fired``; first field in the low bits). The
+expected payload is packed from :meth:`golden.fixed.FixedModel.infer_raw`, so every output
+bit and every flag is compared.
 
-- :func:`prepare_fuzzy_dut`: emit core + wrapper for a :class:`~golden.fixed.FixedConstants`.
+- :func:`prepare_fuzzy_dut`: emit the core for a :class:`~golden.fixed.FixedConstants`.
 - :func:`harness_check`: stream raw input words (chunks) through the C++ harness and compare
   with the golden model; returns a :class:`CosimReport` with the first mismatches decoded.
 - :func:`cocotb_check`: the same vectors through the cocotb benches (idle cycles,
@@ -36,16 +37,15 @@ import numpy as np
 
 from golden.atomic_write import write_text_atomic
 from golden.fixed import FixedModel
-from hw.emit import sha256_bytes, sv_ports, sv_text
-from sim.harness import Layout, build_stream_harness, run_stream_harness
+from golden.vectors.layout import WordLayout, fuzzy_layouts
+from hw.emit import sha256_bytes, sv_text
+from sim.harness import build_stream_harness, run_stream_harness
 from sim.runner import DEFAULT_BUILD_ROOT, CocotbResults, run_cocotb
 
 __all__ = [
-    "WRAPPER_NAME",
     "FuzzyDut",
     "CosimMismatch",
     "CosimReport",
-    "fuzzy_core",
     "core_name",
     "prepare_fuzzy_dut",
     "expected_payload",
@@ -56,17 +56,6 @@ __all__ = [
     "planted_constants",
 ]
 
-WRAPPER_NAME = "octofuzz_tbwrap"
-
-
-def fuzzy_core(constants):
-    """The hw/ core component for ``constants.architecture`` (``wavg`` or ``centroid``)."""
-    from hw.build import make_fuzzy_core
-
-    if constants.architecture not in ("wavg", "centroid"):
-        raise ValueError(f"unknown architecture {constants.architecture!r}")
-    return make_fuzzy_core(constants)
-
 
 def core_name(constants) -> str:
     """Module name of the emitted core: ``fuzzy_<architecture>``."""
@@ -75,65 +64,32 @@ def core_name(constants) -> str:
 
 @dataclass(frozen=True)
 class FuzzyDut:
-    """An emitted core plus its wrapper, ready for :func:`harness_check` / cocotb."""
+    """An emitted core, ready for :func:`harness_check` / cocotb (toplevel ``name``)."""
 
     constants: object
     core_sv: Path
-    wrapper_sv: Path
-    in_layout: Layout
-    out_layout: Layout
+    in_layout: WordLayout
+    out_layout: WordLayout
     latency: int
     ii: int
     name: str
 
     @property
     def sources(self) -> list[Path]:
-        return [self.core_sv, self.wrapper_sv]
-
-
-def _wrapper_text(core: str, ports: dict, in_fields, out_fields) -> str:
-    in_w = sum(w for _, w in in_fields)
-    out_w = sum(w for _, w in out_fields)
-    conns = [".clk(clk)", ".rst(rst)", ".s_valid(i__valid)", ".s_ready(i__ready)"]
-    off = 0
-    for name, width in in_fields:
-        conns.append(f".s_{name}(i__payload[{off + width - 1}:{off}])")
-        off += width
-    conns += [".m_valid(o__valid)", ".m_ready(o__ready)"]
-    off = 0
-    for name, width in out_fields:
-        conns.append(f".m_{name}(o__payload[{off + width - 1}:{off}])")
-        off += width
-    missing = {f"s_{n}" for n, _ in in_fields} | {f"m_{n}" for n, _ in out_fields}
-    missing |= {"s_valid", "s_ready", "m_valid", "m_ready"}
-    if set(ports) - {"clk", "rst"} != missing:  # clk/rst: Amaranth's sync domain
-        raise ValueError(f"{core}: unexpected ports {sorted(set(ports) ^ missing)}")
-    body = ",\n    ".join(conns)
-    return (
-        "// SPDX-License-Identifier: MIT\n"
-        f"// Generated by sim.fuzzy_cosim for simulation only: packs the ports of {core}\n"
-        "// into one input and one output payload (first field in the low bits).\n"
-        f"module {WRAPPER_NAME} (\n"
-        "  input  wire clk,\n  input  wire rst,\n"
-        "  input  wire i__valid,\n  output wire i__ready,\n"
-        f"  input  wire [{in_w - 1}:0] i__payload,\n"
-        "  output wire o__valid,\n  input  wire o__ready,\n"
-        f"  output wire [{out_w - 1}:0] o__payload\n"
-        ");\n"
-        f"  {core} dut (\n    {body}\n  );\n"
-        "endmodule\n"
-    )
+        return [self.core_sv]
 
 
 def prepare_fuzzy_dut(constants, *, out_dir: Path | str | None = None) -> FuzzyDut:
-    """Emit the core for ``constants`` and its stream wrapper into ``out_dir``.
+    """Emit the core for ``constants`` into ``out_dir``.
 
     The default folder is ``build/sim/rtl/<name>-<sha256 of the core text>/``, so concurrent
     runs on different constants (a planted bug beside the real core) never overwrite each
     other; files are written atomically.
     """
+    from hw.build import make_core
+
     c = constants
-    core = fuzzy_core(c)
+    core = make_core(c)
     name = core_name(c)
     text_sv = sv_text(core, name=name)
     if out_dir is None:
@@ -141,28 +97,14 @@ def prepare_fuzzy_dut(constants, *, out_dir: Path | str | None = None) -> FuzzyD
     else:
         out = Path(out_dir)
     core_sv = write_text_atomic(out / f"{name}.sv", text_sv)
-    in_fields = tuple((n, f.width) for n, f in zip(c.input_names, c.input_formats, strict=True))
-    out_fields = (
-        tuple((n, f.width) for n, f in zip(c.output_names, c.output_formats, strict=True))
-        + tuple((f"{n}_saturated", 1) for n in c.input_names)
-        + (("no_rule_fired", 1),)
-    )
-    signed_in = frozenset(
-        n for n, f in zip(c.input_names, c.input_formats, strict=True) if f.signed
-    )
-    signed_out = frozenset(
-        n for n, f in zip(c.output_names, c.output_formats, strict=True) if f.signed
-    )
-    text = _wrapper_text(name, sv_ports(core), in_fields, out_fields)
-    wrapper = write_text_atomic(out / f"{name}_{WRAPPER_NAME}.sv", text)
+    in_layout, out_layout = fuzzy_layouts(c)
     return FuzzyDut(
         constants=c,
         core_sv=core_sv,
-        wrapper_sv=wrapper,
-        in_layout=Layout(in_fields, signed_in),
-        out_layout=Layout(out_fields, signed_out),
-        latency=int(getattr(core, "latency", 0)),
-        ii=int(getattr(core, "ii", 1)),
+        in_layout=in_layout,
+        out_layout=out_layout,
+        latency=core.latency,
+        ii=core.ii,
         name=name,
     )
 
@@ -174,12 +116,12 @@ def expected_payload(dut: FuzzyDut, result) -> np.ndarray:
     for i, n in enumerate(c.input_names):
         cols[f"{n}_saturated"] = result.input_saturated[:, i].astype(np.int64)
     cols["no_rule_fired"] = result.no_rule_fired.astype(np.int64)
-    return dut.out_layout.pack(cols)
+    return dut.out_layout.pack_records(cols)
 
 
 def _input_payload(dut: FuzzyDut, x_raw: np.ndarray) -> np.ndarray:
     names = dut.constants.input_names
-    return dut.in_layout.pack({n: x_raw[:, i] for i, n in enumerate(names)})
+    return dut.in_layout.pack_records({n: x_raw[:, i] for i, n in enumerate(names)})
 
 
 @dataclass(frozen=True)
@@ -268,7 +210,7 @@ def harness_executable(dut: FuzzyDut, *, build_root: Path | str | None = None) -
     return build_stream_harness(
         name=f"{dut.name}-harness",
         sources=dut.sources,
-        toplevel=WRAPPER_NAME,
+        toplevel=dut.name,
         in_bytes=dut.in_layout.nbytes,
         out_bytes=dut.out_layout.nbytes,
         build_root=build_root,
@@ -358,11 +300,11 @@ def _decode(dut: FuzzyDut, model, kept, index: int, actual: bytes | None) -> Cos
             row = np.asarray(x[k : k + 1], dtype=np.int64)
             inputs = {n: int(row[0, i]) for i, n in enumerate(names)}
             exp = expected_payload(dut, model.infer_raw(row))
-            expected = {n: int(v[0]) for n, v in dut.out_layout.unpack(exp).items()}
+            expected = {n: int(v[0]) for n, v in dut.out_layout.unpack_records(exp).items()}
             got = None
             if actual is not None:
                 row = np.frombuffer(actual, dtype=np.uint8)[None, :]
-                got = {n: int(v[0]) for n, v in dut.out_layout.unpack(row).items()}
+                got = {n: int(v[0]) for n, v in dut.out_layout.unpack_records(row).items()}
             return CosimMismatch(index, inputs, expected, got)
     return CosimMismatch(-1, {}, {}, None)  # beyond the chunks kept for decoding
 
@@ -390,8 +332,8 @@ def write_tb_config(
     )
     config = {
         "vectors": str(vectors),
-        "out_fields": [list(f) for f in dut.out_layout.fields],
-        "signed": sorted(dut.out_layout.signed),
+        "out_fields": [[f.name, f.width] for f in dut.out_layout.fields],
+        "signed": sorted(f.name for f in dut.out_layout.fields if f.signed),
         "idle": idle,
         "backpressure": backpressure,
         "seed": seed,
@@ -428,7 +370,7 @@ def cocotb_check(
     return run_cocotb(
         name=f"{dut.name}-cocotb",
         sources=dut.sources,
-        toplevel=WRAPPER_NAME,
+        toplevel=dut.name,
         test_module="sim.tb_stream_vectors",
         extra_env={"OCTOFUZZ_TB_CONFIG": str(cfg)},
         testcase=testcase,

@@ -8,9 +8,10 @@ streams them into the core (optionally with random idle cycles and backpressure)
 compares every output word, in order, bit for bit. Python produces the records chunk by
 chunk while the harness consumes them, so the golden model and the RTL run on both cores.
 
-- :class:`Layout`: ``(name, width)`` fields packed from bit 0 upwards (Amaranth
-  ``StructLayout`` order); :meth:`Layout.pack` / :meth:`Layout.unpack` convert numpy
-  columns of raw integers to/from little-endian byte records.
+- Records are packed by the core's one payload definition,
+  :class:`golden.vectors.layout.WordLayout` (:meth:`~golden.vectors.layout.WordLayout.pack_records`
+  / :meth:`~golden.vectors.layout.WordLayout.unpack_records`: little-endian bytes, first
+  field at bit 0, the Amaranth ``StructLayout`` order).
 - :func:`build_stream_harness`: cached Verilator build (``build/sim/<name>-<hash>/``).
 - :func:`run_stream_harness`: feed ``(inputs, expected)`` chunks; returns
   :class:`HarnessResult` (count, mismatch count, first mismatches, cycles, seconds).
@@ -22,7 +23,7 @@ import os
 import subprocess
 import threading
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -32,7 +33,6 @@ from sim.runner import build_verilated
 
 __all__ = [
     "HARNESS_CPP",
-    "Layout",
     "HarnessMismatch",
     "HarnessResult",
     "build_stream_harness",
@@ -40,69 +40,6 @@ __all__ = [
 ]
 
 HARNESS_CPP = Path(__file__).with_name("stream_harness.cpp")
-
-
-@dataclass(frozen=True)
-class Layout:
-    """Packed payload layout: ``fields`` = ``((name, width), ...)``, first field at bit 0.
-
-    ``signed`` names the fields read back in two's complement by :meth:`unpack`.
-    """
-
-    fields: tuple[tuple[str, int], ...]
-    signed: frozenset[str] = frozenset()
-
-    @property
-    def width(self) -> int:
-        return sum(w for _, w in self.fields)
-
-    @property
-    def nbytes(self) -> int:
-        return max(1, (self.width + 7) // 8)
-
-    def offsets(self) -> dict[str, tuple[int, int]]:
-        out, off = {}, 0
-        for name, width in self.fields:
-            out[name] = (off, width)
-            off += width
-        return out
-
-    def pack(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
-        """``(n, nbytes)`` uint8 records from integer columns (each ``(n,)``, any sign)."""
-        n = len(next(iter(columns.values())))
-        lanes = np.zeros((n, (self.width + 63) // 64 + 1), dtype=np.uint64)
-        for name, (off, width) in self.offsets().items():
-            if width > 64:
-                raise ValueError(f"field {name}: {width} bits > 64")
-            mask = np.uint64((1 << width) - 1)
-            v = np.asarray(columns[name]).astype(np.int64).view(np.uint64) & mask
-            lane, sh = divmod(off, 64)
-            lanes[:, lane] |= v << np.uint64(sh)
-            if sh and sh + width > 64:
-                lanes[:, lane + 1] |= v >> np.uint64(64 - sh)
-        return np.ascontiguousarray(lanes.view(np.uint8)[:, : self.nbytes])
-
-    def unpack(self, records: np.ndarray) -> dict[str, np.ndarray]:
-        """Integer columns (int64) from ``(n, nbytes)`` uint8 records."""
-        records = np.atleast_2d(np.asarray(records, dtype=np.uint8))
-        n = records.shape[0]
-        nlanes = (self.width + 63) // 64 + 1
-        padded = np.zeros((n, nlanes * 8), dtype=np.uint8)
-        padded[:, : records.shape[1]] = records
-        lanes = padded.view(np.uint64)
-        out = {}
-        for name, (off, width) in self.offsets().items():
-            lane, sh = divmod(off, 64)
-            v = lanes[:, lane] >> np.uint64(sh)
-            if sh and sh + width > 64:
-                v |= lanes[:, lane + 1] << np.uint64(64 - sh)
-            if width < 64:
-                v &= np.uint64((1 << width) - 1)
-            s = v.astype(np.int64)
-            if name in self.signed and width < 64:
-                s = np.where(s >> (width - 1), s - (1 << width), s)
-            out[name] = s
-        return out
 
 
 @dataclass(frozen=True)

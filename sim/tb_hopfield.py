@@ -31,20 +31,16 @@ from golden.hopfield import (
     recall_batch_raw,
 )
 from golden.hopfield_spec import load_hopfield_spec
-from hw.hopfield import core_layouts
-from sim.streams import StreamTB, pack_fields, unpack_fields
+from golden.vectors.layout import hopfield_layouts
+from sim.streams import StreamTB
 
 SPEC = load_hopfield_spec(os.environ.get("OCTOFUZZ_HOPFIELD_SPEC", "hopfield-paper"))
 VECTORS = os.environ.get("OCTOFUZZ_HOPFIELD_VECTORS", "all")
 SEED = int(os.environ.get("OCTOFUZZ_TB_SEED", "1"))
 
 
-def _layout(struct_layout) -> list[tuple[str, int]]:
-    fields = sorted(((f.offset, name, f.width) for name, f in struct_layout), key=lambda t: t[0])
-    return [(name, width) for _, name, width in fields]
-
-
-IN_LAYOUT, OUT_LAYOUT = (_layout(layout) for layout in core_layouts(SPEC))
+#: the core's payloads, from their one definition (hw.hopfield builds its ports from it too)
+IN_LAYOUT, OUT_LAYOUT = hopfield_layouts(SPEC)
 
 
 def _bits(mask_row) -> int:
@@ -83,7 +79,7 @@ def make_tb(dut, *, idle: float, backpressure: float, seed: int) -> StreamTB:
         idle=idle,
         backpressure=backpressure,
         seed=seed,
-        decode=lambda word: unpack_fields(word, OUT_LAYOUT),
+        decode=OUT_LAYOUT.unpack_word,
         describe=_describe,
     )
 
@@ -100,7 +96,7 @@ def stimulus(rng: random.Random) -> list[tuple[int, tuple[dict, str]]]:
     words = []
     for mode_bit, mode in enumerate(MODES):
         for r, exp in enumerate(expected_words(vectors, mode)):
-            word = pack_fields({"vector": int(packed[r]), "mode": mode_bit}, IN_LAYOUT)
+            word = IN_LAYOUT.pack_word({"vector": int(packed[r]), "mode": mode_bit})
             words.append((word, (exp, f"{vectors[r].tolist()} {mode}")))
     rng.shuffle(words)
     return words
@@ -166,7 +162,7 @@ async def invalid_codes_read_as_zero_and_flagged(dut):
     values, invalid = decode_ternary_codes(packed, n)
     for mode_bit, mode in enumerate(MODES):
         for r, exp in enumerate(expected_words(values, mode, invalid)):
-            word = pack_fields({"vector": packed[r], "mode": mode_bit}, IN_LAYOUT)
+            word = IN_LAYOUT.pack_word({"vector": packed[r], "mode": mode_bit})
             tb.send(word, (exp, f"code {packed[r]:#x} {mode}"))
     await tb.drain(timeout_cycles=cycles_budget(200))
     tb.check()

@@ -44,7 +44,7 @@ BUS_CASES = {
     ],
 )
 def test_axil_top_fuzzy(tmp_path, config):
-    from hw.build import make_fuzzy_core
+    from hw.build import make_core
 
     cfg = ROOT / "golden" / "configs" / config
     spec = load_spec("paper")
@@ -63,7 +63,7 @@ def test_axil_top_fuzzy(tmp_path, config):
     # the pending register (edge 1) offer the input in cycle 2, the core's m_valid comes
     # `latency` cycles after its input cycle (hw/fuzzy_wavg.py), and the edge ending that
     # cycle sets DONE: edge latency + 2
-    latency = make_fuzzy_core(c).latency
+    latency = make_core(c).latency
     assert read_trace(tmp_path)["start_to_done_clocks"] == latency + 2
 
 

@@ -121,9 +121,9 @@ def test_stream_top_ready_is_registered_with_the_real_core(config):
     from golden.fixed import build_constants, load_fixed_config
     from golden.spec_loader import load_spec
     from hw.axis import AxiStreamFuzzy
-    from hw.build import make_fuzzy_core
+    from hw.build import make_core
 
     spec = load_spec("paper")
     c = build_constants(spec, load_fixed_config(f"golden/configs/{config}.toml", spec))
-    top = AxiStreamFuzzy(core=make_fuzzy_core(c))
+    top = AxiStreamFuzzy(core=make_core(c))
     assert comb_paths(top, source="m_axis_tready", sink="s_axis_tready") == []

@@ -14,6 +14,7 @@ from golden.hopfield import all_ternary_vectors, encode_ternary, recall_batch_ra
 from golden.hopfield_spec import load_hopfield_spec, parse_hopfield_spec
 from hw.emit import emit_sv, sv_text
 from hw.hopfield import build_hopfield_core, core_layouts
+from hw.plans import HopfieldPlan
 
 
 @pytest.fixture(scope="module")
@@ -118,6 +119,8 @@ def test_schedule_one_iteration_or_one_neuron_per_clock(
     ((accept, valid_at, handshake, fields),), ready_log = simulate(core, [(packed, mode)])
     assert fields["iterations"] == iterations
     assert valid_at - accept == run_clocks  # o.valid rises run_clocks after the accept edge
+    plan = HopfieldPlan(paper)  # the plan agrees with the netlist's clocks
+    assert plan.latency(iterations, "async" if mode else "sync") == run_clocks
     assert handshake - valid_at == 1  # o.ready high: taken on the next edge
     assert not any(ready_log)  # i.ready stays low until the output is taken
 

@@ -9,7 +9,8 @@ from hw_fixtures import constants_for, write_tiny
 
 from golden.fixed import FixedModel
 from hw.axil import AxiLiteFuzzy
-from hw.build import make_fuzzy_core
+from hw.build import make_core
+from hw.plans import plan_for
 from hw.regmap import (
     MAGIC,
     config_id,
@@ -21,20 +22,20 @@ from hw.regmap import (
 )
 
 
-def make_map(c, core):
+def make_map(c, schedule):
     return fuzzy_register_map(
         c,
         core="octofuzz_tiny",
         spec_sha256="ab" * 32,
         config_sha256="cd" * 32,
-        latency=core.latency,
-        ii=core.ii,
+        latency=schedule.latency,
+        ii=schedule.ii,
     )
 
 
 def test_axil_inference_matches_golden(tmp_path):
     c = constants_for(*write_tiny(tmp_path, arch="wavg"))
-    core = make_fuzzy_core(c)
+    core = make_core(c)
     rmap = make_map(c, core)
     dut = AxiLiteFuzzy(core=core, regmap=rmap)
     off = {r.name: r.offset for r in rmap.registers}
@@ -111,9 +112,8 @@ def test_version_word_packs_major_minor_patch():
 
 def test_header_and_markdown_agree(tmp_path):
     c = constants_for(*write_tiny(tmp_path, arch="centroid"))
-    core = make_fuzzy_core(c)
-    core._MustUse__used = True  # built only for its latency
-    rmap = make_map(c, core)
+    plan = plan_for(c)  # only the schedule is needed: no core is built
+    rmap = make_map(c, plan)
     header = render_c_header([rmap])
     table = render_markdown([rmap])
     offsets_h = dict(re.findall(r"#define OFZ_TINY_(\w+)_OFFSET 0x([0-9A-F]+)u", header))
@@ -141,9 +141,8 @@ def test_c_header_compiles_with_every_register(tmp_path):
     compiler = shutil.which("gcc") or shutil.which("cc")
     assert compiler, "a C compiler is needed (Verilator needs one too)"
     c = constants_for(*write_tiny(tmp_path, arch="wavg"))
-    core = make_fuzzy_core(c)
-    core._MustUse__used = True  # built only for its latency
-    header = render_c_header([make_map(c, core)])
+    plan = plan_for(c)  # only the schedule is needed: no core is built
+    header = render_c_header([make_map(c, plan)])
     assert "OUT_*/FLAGS" not in header
     (tmp_path / "octofuzz_regs.h").write_text(header)
     macros = re.findall(r"#define (OFZ_\w+_OFFSET) ", header)
@@ -169,9 +168,8 @@ def test_c_header_q_format_helpers_convert_like_golden(tmp_path):
     compiler = shutil.which("gcc") or shutil.which("cc")
     assert compiler
     c = constants_for(*write_tiny(tmp_path, arch="wavg"))
-    core = make_fuzzy_core(c)
-    core._MustUse__silence = True  # built only for its latency
-    header = render_c_header([make_map(c, core)])
+    plan = plan_for(c)  # only the schedule is needed: no core is built
+    header = render_c_header([make_map(c, plan)])
     fmt_in, fmt_out = c.input_formats[0], c.output_formats[0]
     assert f"#define OFZ_TINY_IN_A_FRAC_BITS {fmt_in.frac_bits}u" in header
     assert f"#define OFZ_TINY_IN_A_SIGNED {int(fmt_in.signed)}" in header

@@ -17,7 +17,7 @@ from golden.fixed import FixedModel, build_constants, load_fixed_config
 from golden.qformat import QFormat
 from golden.spec_loader import load_spec
 from hw.axis import AxiStreamFuzzy, stream_packing
-from hw.build import make_fuzzy_core
+from hw.build import make_core
 
 OUTPUTS = ["dW1R", "dW1L", "dW2R", "dW2L", "dW3R", "dW3L", "dW4R", "dW4L"]
 
@@ -185,7 +185,7 @@ def q8_wavg():
 
 def test_top_packs_every_field_where_documented_under_random_handshakes(q8_wavg):
     c, beats, expected = q8_wavg
-    top = AxiStreamFuzzy(core=make_fuzzy_core(c))
+    top = AxiStreamFuzzy(core=make_core(c))
     got, _, _, leaks = run_top(top, beats, p_valid=0.7, p_ready=0.6, seed=3, probe=True)
     assert leaks == {"tready": 0, "tvalid": 0}
     assert got == expected
@@ -193,7 +193,7 @@ def test_top_packs_every_field_where_documented_under_random_handshakes(q8_wavg)
 
 def test_top_sustains_one_beat_per_clock(q8_wavg):
     c, beats, expected = q8_wavg
-    top = AxiStreamFuzzy(core=make_fuzzy_core(c))
+    top = AxiStreamFuzzy(core=make_core(c))
     got, t_in, t_out, _ = run_top(top, beats, p_valid=1.0, p_ready=1.0, seed=4, probe=False)
     assert got == expected
     n = len(beats)

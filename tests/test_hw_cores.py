@@ -13,7 +13,9 @@ from hw_fixtures import constants_for, write_tiny
 
 from golden.fixed import FixedModel, build_constants, load_fixed_config
 from golden.spec_loader import load_spec
-from hw.build import make_fuzzy_core
+from hw.build import make_core
+from hw.fuzzy_common import stream_signature
+from hw.plans import plan_for
 from hw.stream_sim import run_stream
 
 
@@ -45,7 +47,7 @@ def interesting_inputs(c, count, seed):
 
 
 def check_against_golden(c, x, *, seed):
-    core = make_fuzzy_core(c)
+    core = make_core(c)
     got = run_stream(core, x, seed=seed, idle=0.25, stall=0.3)
     want = FixedModel(c).infer_raw(x)
     bad = np.flatnonzero(
@@ -91,9 +93,7 @@ def test_tiny_exhaustive(tmp_path, arch, dont_care):
     the sparse-window and, with a don't-care rule, the dense front end)."""
     c = constants_for(*write_tiny(tmp_path, arch=arch, dont_care=dont_care))
     expect = "dense" if dont_care else "sparse"
-    core = make_fuzzy_core(c)
-    core._MustUse__used = True
-    assert core.plan.summary()["front_end"] == expect
+    assert plan_for(c).summary()["front_end"] == expect
     fmt = c.input_formats[0]
     words = np.arange(fmt.min_raw, fmt.max_raw + 1)
     x = np.array([[a, b] for a in words for b in words], dtype=np.int64)
@@ -124,7 +124,7 @@ def assert_latency_and_ii(core):
 @pytest.mark.parametrize("config", ["paper-q8-wavg", "paper-q8", "paper-q"])
 def test_latency_and_ii_as_documented(config):
     """docs/hardware.md: paper-q8-wavg 26 / 1, paper-q8 49 / 16, paper-q 99 / 64."""
-    core = make_fuzzy_core(paper_constants(config))
+    core = make_core(paper_constants(config))
     assert (core.latency, core.ii) == {
         "paper-q8-wavg": (26, 1),
         "paper-q8": (49, 16),
@@ -146,33 +146,33 @@ def test_centroid_paper_q_with_8_lanes(tmp_path):
     c = build_constants(spec, load_fixed_config(str(cfg), spec))
     core, _ = check_against_golden(c, interesting_inputs(c, 40, seed=16), seed=17)
     assert (core.latency, core.ii) == (71, 32)
-    assert_latency_and_ii(make_fuzzy_core(c))
+    assert_latency_and_ii(make_core(c))
 
 
 def test_centroid_dense_front_end(monkeypatch):
     """The centroid core's folded dense front end (every rule, several per clock; used
     when the sparse windows do not apply) forced on paper-q8: exact, and it does not
     lower the throughput (its steps fit in the engine's initiation interval)."""
-    import hw.fuzzy_centroid as fc
+    import hw.plans
 
-    monkeypatch.setattr(fc, "sparse_windows", lambda c: None)
+    monkeypatch.setattr(hw.plans, "sparse_windows", lambda c: None)
     c = paper_constants("paper-q8")
     core, _ = check_against_golden(c, interesting_inputs(c, 120, seed=14), seed=15)
     summary = core.plan.summary()
     assert summary["front_end"] == "dense"
     assert summary["slots"] > 1 and summary["steps"] * summary["slots"] >= c.n_rules
     assert core.ii == core.plan.engine_ii == 16
-    assert_latency_and_ii(make_fuzzy_core(c))
+    assert_latency_and_ii(make_core(c))
 
 
 def test_widths_follow_the_config(tmp_path):
     """Changing the config's widths changes the RTL ports without code changes."""
     narrow = constants_for(*write_tiny(tmp_path / "n", arch="wavg", input_fmt="sQ3.2"))
     wide = constants_for(*write_tiny(tmp_path / "w", arch="wavg", input_fmt="sQ3.5"))
-    cores = [make_fuzzy_core(narrow), make_fuzzy_core(wide)]
-    for core in cores:
-        core._MustUse__used = True  # only the ports are inspected
-    assert [len(core.s_a) for core in cores] == [6, 9]
+    payloads = [
+        stream_signature(c).members["i"].signature.members["payload"] for c in (narrow, wide)
+    ]
+    assert [p.shape["a"].shape.width for p in payloads] == [6, 9]
     check_against_golden(wide, interesting_inputs(wide, 200, seed=10), seed=11)
 
 
@@ -180,34 +180,34 @@ def test_wavg_reset_mid_stream_drains():
     """A synchronous reset in the middle of a stream: nothing stale comes out after it,
     and the next input after the reset comes out right."""
     c = paper_constants("paper-q8-wavg")
-    core = make_fuzzy_core(c)
+    core = make_core(c)
     want = FixedModel(c).infer_raw(np.array([[33, -50]])).outputs_raw[0].tolist()
     log = {}
 
     async def bench(ctx):
-        ctx.set(core.m_ready, 1)
+        ctx.set(core.o.ready, 1)
         for k in range(10):  # ten inferences in flight
-            ctx.set(core.s_valid, 1)
-            ctx.set(core.s_dtheta, k)
-            ctx.set(core.s_dphi, -k)
+            ctx.set(core.i.valid, 1)
+            ctx.set(core.i.payload.dtheta, k)
+            ctx.set(core.i.payload.dphi, -k)
             await ctx.tick()
-        ctx.set(core.s_valid, 0)
+        ctx.set(core.i.valid, 0)
         ctx.set(domain.rst, 1)
         await ctx.tick()
         ctx.set(domain.rst, 0)
         valids = []
         for _ in range(core.latency + 5):
             await ctx.tick()
-            valids.append(ctx.get(core.m_valid))
+            valids.append(ctx.get(core.o.valid))
         log["stale"] = any(valids)
-        ctx.set(core.s_valid, 1)
-        ctx.set(core.s_dtheta, 33)
-        ctx.set(core.s_dphi, -50)
+        ctx.set(core.i.valid, 1)
+        ctx.set(core.i.payload.dtheta, 33)
+        ctx.set(core.i.payload.dphi, -50)
         await ctx.tick()
-        ctx.set(core.s_valid, 0)
+        ctx.set(core.i.valid, 0)
         for _ in range(core.latency + 2):
-            if ctx.get(core.m_valid):
-                log["out"] = [ctx.get(getattr(core, f"m_{n}")) for n in c.output_names]
+            if ctx.get(core.o.valid):
+                log["out"] = [ctx.get(core.o.payload[n]) for n in c.output_names]
                 break
             await ctx.tick()
 

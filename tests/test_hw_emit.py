@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from amaranth.hdl import Module
+from amaranth.hdl import Fragment, Module
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 from hw_fixtures import write_tiny
@@ -22,11 +22,11 @@ import sys
 from pathlib import Path
 sys.path[:0] = [{repo!r}, {tests!r}]
 from hw_fixtures import constants_for, write_tiny
-from hw.build import make_fuzzy_core
+from hw.build import make_core
 from hw.emit import emit_sv
 here = Path.cwd()
 spec, cfg = write_tiny(here / "in", arch="wavg")
-emit_sv(make_fuzzy_core(constants_for(spec.relative_to(here), cfg.relative_to(here))),
+emit_sv(make_core(constants_for(spec.relative_to(here), cfg.relative_to(here))),
         name="tiny_core", out_dir=here / "out")
 """
 
@@ -52,7 +52,6 @@ def test_two_runs_in_two_folders_give_identical_files(tmp_path):
 class _Keyworded(wiring.Component):
     def __init__(self, port):
         super().__init__({port: In(1), "ok": Out(1)})
-        self._MustUse__used = True  # refused before elaboration, on purpose
 
     def elaborate(self, platform):
         m = Module()
@@ -67,6 +66,7 @@ def test_port_named_like_an_sv_keyword_is_refused(port):
     with pytest.raises(ValueError) as err:
         sv_text(comp, name="kw")
     assert str(err.value) == f"port name {port!r} is a SystemVerilog keyword"
+    Fragment.get(comp, None)  # refused before elaboration: elaborate it here
 
 
 def test_module_name_must_be_an_identifier():
@@ -75,16 +75,17 @@ def test_module_name_must_be_an_identifier():
     with pytest.raises(ValueError) as err:
         sv_text(comp, name="my-core")
     assert str(err.value) == "module name 'my-core' is not a plain SystemVerilog identifier"
+    Fragment.get(comp, None)  # refused before elaboration: elaborate it here
 
 
 def test_one_flat_module_with_a_nontransparent_rom(tmp_path):
     from hw_fixtures import constants_for
 
-    from hw.build import make_fuzzy_core
+    from hw.build import make_core
 
     # a don't-care antecedent keeps the dense membership ROM (all sets of the input per word)
     c = constants_for(*write_tiny(tmp_path, arch="centroid", dont_care=True))
-    path = emit_sv(make_fuzzy_core(c), name="tiny_flat", out_dir=tmp_path / "o")
+    path = emit_sv(make_core(c), name="tiny_flat", out_dir=tmp_path / "o")
     text = path.read_text()
     assert text.count("\nmodule ") == 1  # submodules flattened: no escaped \top.sub names
     assert "\\tiny_flat." not in text

@@ -14,9 +14,9 @@ from golden.fixed import build_constants, load_fixed_config
 from golden.hopfield_spec import load_hopfield_spec
 from golden.spec_loader import load_spec
 from golden.vectors import VectorParams, generate, write_vector_set
-from hw.build import make_fuzzy_core
+from hw.build import core_signature, make_core
 from hw.hopfield import build_hopfield_core
-from hw.selftest import NO_FAIL, SelfTest, load_vectors, selftest_register_map
+from hw.selftest import NO_FAIL, SelfTest, check_fit, load_vectors, selftest_register_map
 
 
 @pytest.fixture(scope="module")
@@ -126,13 +126,13 @@ def test_fuzzy_wavg_core_flat_ports(tmp_path):
     write_vector_set(
         generate(VectorParams("fuzzy", "paper", "paper-q8-wavg", "random", 40, 2)), out
     )
-    core = make_fuzzy_core(build_constants(spec, config))
+    core = make_core(build_constants(spec, config))
     seen = _run(SelfTest(core=core, vectors=load_vectors(out)))
     assert seen["passed"] == 1 and seen["mismatches"] == 0
     # a pipelined core takes one vector a clock: 40 vectors + its latency, plus priming
     assert seen["cycles"] <= 40 + core.latency + 4
     _flip(out / "expected.mem", 17, bit=0)
-    core = make_fuzzy_core(build_constants(spec, config))
+    core = make_core(build_constants(spec, config))
     seen = _run(SelfTest(core=core, vectors=load_vectors(out, check_hashes=False)))
     assert seen["mismatches"] == 1 and seen["first_fail"] == 17
 
@@ -142,7 +142,7 @@ def test_fuzzy_centroid_core_one_vector_per_initiation_interval(tmp_path):
     config = load_fixed_config("paper-q", spec)
     out = tmp_path / "fc"
     write_vector_set(generate(VectorParams("fuzzy", "paper", "paper-q", "random", 16, 4)), out)
-    core = make_fuzzy_core(build_constants(spec, config))
+    core = make_core(build_constants(spec, config))
     seen = _run(SelfTest(core=core, vectors=load_vectors(out)))
     assert seen["passed"] == 1
     assert 16 * core.ii <= seen["cycles"] <= 16 * core.ii + core.latency + 4
@@ -161,11 +161,15 @@ def test_corrupted_file_is_refused_unless_told(hopfield_set, tmp_path):
 def test_vectors_of_another_network_do_not_fit(tmp_path):
     out = tmp_path / "n8"
     write_vector_set(generate(VectorParams("hopfield", "hopfield-n8", "", "random", 10, 1)), out)
-    core = build_hopfield_core(load_hopfield_spec("hopfield-paper"))
+    vectors = load_vectors(out)
     with pytest.raises(
         ValueError, match="core input field 'vector' is 6 bits, the vectors have 16"
     ):
-        SelfTest(core=core, vectors=load_vectors(out))
+        check_fit(
+            core_signature(load_hopfield_spec("hopfield-paper")),
+            vectors.input_layout,
+            vectors.expected_layout,
+        )
 
 
 def test_register_map_offsets_and_constants(hopfield_set):

@@ -6,29 +6,30 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from golden.vectors.layout import Field, WordLayout
 from hw.emit import emit_sv
-from sim.harness import Layout, build_stream_harness, run_stream_harness
+from sim.harness import build_stream_harness, run_stream_harness
 from sim.toy_adder import StreamAdder
 
 pytestmark = pytest.mark.xdist_group("cosim-toy")
 
-IN = Layout((("a", 8), ("b", 8)))
-OUT = Layout((("s", 9),))
+IN = WordLayout((Field("a", 8), Field("b", 8)))
+OUT = WordLayout((Field("s", 9),))
 
 
 def test_layout_pack_unpack_round_trip():
-    lay = Layout((("x", 12), ("y", 60), ("z", 5)), signed=frozenset({"x", "z"}))
+    lay = WordLayout((Field("x", 12, True), Field("y", 60), Field("z", 5, True)))
     rng = np.random.default_rng(0)
     cols = {
         "x": rng.integers(-2048, 2048, 100),
         "y": rng.integers(0, 1 << 60, 100),
         "z": rng.integers(-16, 16, 100),
     }
-    back = lay.unpack(lay.pack(cols))
+    back = lay.unpack_records(lay.pack_records(cols))
     for name in cols:
         np.testing.assert_array_equal(back[name], cols[name])
     # first field in the low bits, by hand: x=1 (bit 0), y=1 (bit 12)
-    rec = lay.pack({"x": np.array([1]), "y": np.array([1]), "z": np.array([0])})
+    rec = lay.pack_records({"x": np.array([1]), "y": np.array([1]), "z": np.array([0])})
     assert rec.shape == (1, 10) and rec[0, 0] == 1 and rec[0, 1] == 0x10
 
 
@@ -40,7 +41,7 @@ def _all_pairs():
 def _chunks(a, b, size=4096, offset=0):
     for k in range(0, len(a), size):
         sa, sb = a[k : k + size], b[k : k + size]
-        yield IN.pack({"a": sa, "b": sb}), OUT.pack({"s": sa + sb + offset})
+        yield IN.pack_records({"a": sa, "b": sb}), OUT.pack_records({"s": sa + sb + offset})
 
 
 @pytest.mark.parametrize("plant", [0, 1])
@@ -60,5 +61,8 @@ def test_exhaustive_toy_adder(tmp_path, plant):
         assert result.mismatches == 65536
         first = result.reported[0]
         # vector 0 is a = b = 0 (a varies slowest): the RTL says 0
-        assert first.index == 0 and OUT.unpack(np.frombuffer(first.actual, np.uint8))["s"][0] == 0
+        assert (
+            first.index == 0
+            and OUT.unpack_records(np.frombuffer(first.actual, np.uint8))["s"][0] == 0
+        )
         assert len(result.reported) == 10

@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: MIT
 """Bit layout of one vector word: named fields packed LSB first.
 
+This is the one definition of each core's payload layout: :mod:`hw.payload` turns it
+into the Amaranth ``StructLayout`` of the core's stream ports, and the cosimulation
+harnesses pack their byte records with :meth:`WordLayout.pack_records`.
+
 A vector file holds two word streams per vector: the *input* word (what is sent to the
 core) and the *expected* word (the core's output payload, flags included). Each is a
 :class:`WordLayout`: fields in order, the first at bit 0. Signed fields are stored in
@@ -16,7 +20,7 @@ so :mod:`hw.selftest` can connect a memory word to a core field by field:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,6 +97,64 @@ class WordLayout:
             for r, w in enumerate(words):
                 x = (int(w) >> shift) & mask
                 out[r, col] = x - (1 << f.width) if f.signed and x >= half else x
+        return out
+
+    def pack_word(self, values: Mapping[str, int]) -> int:
+        """One word (a Python int, any width) from field values by name."""
+        word = 0
+        for f, shift in zip(self.fields, self.offsets(), strict=True):
+            word |= (int(values[f.name]) & ((1 << f.width) - 1)) << shift
+        return word
+
+    def unpack_word(self, word: int) -> dict[str, int]:
+        """Field values by name from one word (signed fields sign-extended)."""
+        out = {}
+        for f, shift in zip(self.fields, self.offsets(), strict=True):
+            raw = (int(word) >> shift) & ((1 << f.width) - 1)
+            out[f.name] = raw - (1 << f.width) if f.signed and raw >> (f.width - 1) else raw
+        return out
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes of one little-endian record (at least 1)."""
+        return max(1, (self.width + 7) // 8)
+
+    def pack_records(self, columns: Mapping[str, np.ndarray]) -> np.ndarray:
+        """``(n, nbytes)`` uint8 little-endian records from integer columns (each ``(n,)``,
+        any sign; a field keeps its low ``width`` bits). Vectorised: millions of rows."""
+        n = len(next(iter(columns.values())))
+        lanes = np.zeros((n, (self.width + 63) // 64 + 1), dtype=np.uint64)
+        for f, off in zip(self.fields, self.offsets(), strict=True):
+            if f.width > 64:
+                raise ValueError(f"field {f.name}: {f.width} bits > 64")
+            mask = np.uint64((1 << f.width) - 1)
+            v = np.asarray(columns[f.name]).astype(np.int64).view(np.uint64) & mask
+            lane, sh = divmod(off, 64)
+            lanes[:, lane] |= v << np.uint64(sh)
+            if sh and sh + f.width > 64:
+                lanes[:, lane + 1] |= v >> np.uint64(64 - sh)
+        return np.ascontiguousarray(lanes.view(np.uint8)[:, : self.nbytes])
+
+    def unpack_records(self, records: np.ndarray) -> dict[str, np.ndarray]:
+        """Integer columns (int64, signed fields sign-extended) from ``(n, nbytes)`` records."""
+        records = np.atleast_2d(np.asarray(records, dtype=np.uint8))
+        n = records.shape[0]
+        nlanes = (self.width + 63) // 64 + 1
+        padded = np.zeros((n, nlanes * 8), dtype=np.uint8)
+        padded[:, : records.shape[1]] = records
+        lanes = padded.view(np.uint64)
+        out = {}
+        for f, off in zip(self.fields, self.offsets(), strict=True):
+            lane, sh = divmod(off, 64)
+            v = lanes[:, lane] >> np.uint64(sh)
+            if sh and sh + f.width > 64:
+                v |= lanes[:, lane + 1] << np.uint64(64 - sh)
+            if f.width < 64:
+                v &= np.uint64((1 << f.width) - 1)
+            s = v.astype(np.int64)
+            if f.signed and f.width < 64:
+                s = np.where(s >> (f.width - 1), s - (1 << f.width), s)
+            out[f.name] = s
         return out
 
     def describe(self) -> str:

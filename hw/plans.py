@@ -1,0 +1,483 @@
+# SPDX-License-Identifier: MIT
+"""Plans of the fuzzy cores: what to build and when each result is valid (pure Python).
+
+A plan is computed from :class:`golden.fixed.FixedConstants` alone, with no Amaranth
+import: the sums, products, dividers and ROM tables a core needs, and its schedule —
+``latency`` (clocks from an accepted input to its output valid, never stalled) and ``ii``
+(clocks between accepted inputs at full rate). Everything that only needs the schedule
+(register maps, the AXI4-Stream top's tlast FIFO, the benches) reads the plan; the cores
+build from it and check, while elaborating, that the netlist's last stage is the plan's.
+
+Stage arithmetic mirrors :class:`hw.pipeline.Pipeline`: a register adds one stage,
+:func:`tree_stage` / :func:`signed_tree_stage` count the registered levels of a reduction.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "ROM_STAGE",
+    "FE_LEAD",
+    "SparseWindows",
+    "sparse_windows",
+    "strength_groups",
+    "share_pair_sums",
+    "tree_stage",
+    "signed_tree_stage",
+    "WavgPlan",
+    "FrontEndPlan",
+    "lane_slots",
+    "CentroidPlan",
+    "HopfieldPlan",
+    "plan_for",
+]
+
+#: Stage in which ROM words are valid: address in stage s, BRAM read + output register -> s + 2.
+ROM_STAGE = 2
+
+#: Clocks from an accepted input to the first rule step of the centroid front end (membership
+#: BRAM read + its output register); the W buffer is valid ``FE_LEAD + steps + 1`` clocks
+#: after the input.
+FE_LEAD = 2
+
+
+def tree_stage(stages: list[int], levels_per_stage: int = 2) -> int:
+    """Stage of :meth:`hw.pipeline.Pipeline.tree` over operands valid in ``stages``: a
+    register every ``levels_per_stage`` levels while more than one value is left, and the
+    registered result."""
+    stage, n, depth = max(stages), len(stages), 0
+    while n > 1:
+        n = (n + 1) // 2
+        depth += 1
+        if depth % levels_per_stage == 0 and n > 1:
+            stage += 1
+    return stage + 1
+
+
+def signed_tree_stage(stages: list[int]) -> int:
+    """Stage of the wavg core's add/sub tree (one level per stage, registered result);
+    0 for no terms (a constant)."""
+    if not stages:
+        return 0
+    return tree_stage(stages, levels_per_stage=1)
+
+
+class SparseWindows:
+    """Per input, the window of ``width[i]`` consecutive sets that holds every non-zero
+    membership of any input word (``first[i][word]`` = its first set), and the rule of each
+    set combination. Built only when every rule names a set for every input, no two rules
+    share their antecedents, and the windows are narrow (``combos`` < rules / 2)."""
+
+    def __init__(self, c, widths, firsts, rule_at):
+        self.widths = widths
+        self.firsts = firsts
+        self.rule_at = rule_at
+        self.combos = []
+        n = len(widths)
+
+        def walk(i, prefix):
+            if i == n:
+                self.combos.append(tuple(prefix))
+                return
+            for d in range(widths[i]):
+                walk(i + 1, [*prefix, d])
+
+        walk(0, [])
+        self.base_bits = [
+            max(0, (len(c.membership_rom[i][0]) - widths[i]).bit_length()) for i in range(n)
+        ]
+
+    def rule_for(self, bases, offsets):
+        return self.rule_at.get(tuple(b + d for b, d in zip(bases, offsets, strict=True)))
+
+
+def sparse_windows(c) -> SparseWindows | None:
+    """:class:`SparseWindows` for ``c`` if the sparse evaluation applies, else ``None``."""
+    ante = c.antecedents
+    if c.and_method != "min" or (ante < 0).any():
+        return None
+    rule_at = {}
+    for r, row in enumerate(ante.tolist()):
+        key = tuple(int(v) for v in row)
+        if key in rule_at:
+            return None
+        rule_at[key] = r
+    widths, firsts = [], []
+    for rom in c.membership_rom:
+        n_sets = rom.shape[1]
+        nz = rom > 0
+        any_nz = nz.any(axis=1)
+        lo = np.where(any_nz, nz.argmax(axis=1), 0)
+        hi = np.where(any_nz, n_sets - 1 - nz[:, ::-1].argmax(axis=1), 0)
+        width = int((hi - lo + 1)[any_nz].max(initial=1))
+        widths.append(width)
+        firsts.append(np.minimum(lo, n_sets - width).astype(np.int64))
+    combos = int(np.prod(widths))
+    if combos * 2 >= len(ante):
+        return None
+    return SparseWindows(c, widths, firsts, rule_at)
+
+
+def strength_groups(c) -> dict[tuple[int, ...], int]:
+    """Distinct non-empty ``rules_for(o, s)`` tuples → group id (first-seen order)."""
+    groups: dict[tuple[int, ...], int] = {}
+    for o in range(len(c.output_names)):
+        for s in sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0}):
+            rules = c.rules_for(o, s)
+            if rules not in groups:
+                groups[rules] = len(groups)
+    return groups
+
+
+def share_pair_sums(groups: list[tuple[int, ...]]) -> tuple[list[tuple[int, int]], list[list[int]]]:
+    """Common-subexpression elimination for many sums over subsets of the same terms.
+
+    ``groups`` are tuples of term ids ``0..n-1``. Greedily, the pair of ids that occurs in
+    most groups (at least two) becomes a new id ``n, n+1, ...`` (its sum), replacing the pair
+    in every group holding both. Returns the new ids' ``(a, b)`` pairs in creation order and
+    each group's remaining ids. Deterministic (ties broken by the smallest pair).
+    """
+    work = [sorted(set(g)) for g in groups]
+    next_id = 1 + max((i for g in work for i in g), default=-1)
+    pairs: list[tuple[int, int]] = []
+    while True:
+        counts: dict[tuple[int, int], int] = {}
+        for g in work:
+            for i in range(len(g)):
+                for j in range(i + 1, len(g)):
+                    key = (g[i], g[j])
+                    counts[key] = counts.get(key, 0) + 1
+        if not counts:
+            break
+        best = min(counts, key=lambda k: (-counts[k], k))
+        if counts[best] < 2:
+            break
+        a, b = best
+        pairs.append(best)
+        for g in work:
+            if a in g and b in g:
+                g.remove(a)
+                g.remove(b)
+                g.append(next_id)
+        next_id += 1
+    return pairs, work
+
+
+class WavgPlan:
+    """Which sums, products and dividers the constants need (pure Python, no HDL)."""
+
+    def __init__(self, c):
+        self.groups = strength_groups(c)  # rule tuple -> gid
+        self.products: dict[tuple[int, int], int] = {}  # (gid, |centroid|) -> pid
+        keys: dict[tuple, int] = {}
+        self.bases: list[list[tuple[int, int]]] = []  # base -> [(pid, sign)]
+        self.output_base: list[tuple[int, int]] = []  # output -> (base, sign)
+        self.base_rep: list[tuple[int, int]] = []  # base -> (first output, its sign)
+        for o in range(len(c.output_names)):
+            terms: dict[int, int] = {}
+            for s in sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0}):
+                value = int(c.centroid_raw[o][s])
+                if value:
+                    terms[self.groups[c.rules_for(o, s)]] = value
+            key = tuple(sorted(terms.items()))
+            sign = -1 if key and key[0][1] < 0 else 1
+            key = tuple((g, sign * v) for g, v in key)
+            if key not in keys:
+                keys[key] = len(self.bases)
+                self.base_rep.append((o, sign))
+                base_terms = []
+                for g, v in key:
+                    pid = self.products.setdefault((g, abs(v)), len(self.products))
+                    base_terms.append((pid, 1 if v > 0 else -1))
+                self.bases.append(base_terms)
+            self.output_base.append((keys[key], sign))
+        #: quotient bits: |num| <= den * max|centroid| (a weighted mean of the centroids)
+        biggest = max((abs(int(v)) for arr in c.centroid_raw for v in arr), default=1)
+        self.q_bits = max(1, biggest.bit_length())
+        self.sparse = sparse_windows(c)
+        self.ii = 1
+        self.latency = self._schedule(c)
+
+    def _sum_stages(self, c) -> tuple[int, list[int]]:
+        """Stages of ``den`` and of each base numerator's signed sum."""
+        if self.sparse is not None:
+            # combo strengths in ROM_STAGE + 1; the rule ROM, addressed by the first sets
+            # (ROM_STAGE), is read in ROM_STAGE + 2; products registered twice (MREG, PREG)
+            combos = len(self.sparse.combos)
+            rule_stage = ROM_STAGE + 2
+            den = tree_stage([rule_stage] * combos)
+            return den, [signed_tree_stage([rule_stage + 2] * combos) for _ in self.bases]
+        # dense: every rule strength in ROM_STAGE + 1, shared pair sums, one tree per group
+        nodes = [ROM_STAGE + 1] * c.n_rules
+        pairs, reduced = share_pair_sums([tuple(range(c.n_rules)), *self.groups])
+        for a, b in pairs:
+            nodes.append(max(nodes[a], nodes[b]) + 1)
+
+        def group_sum(ids):
+            return nodes[ids[0]] if len(ids) == 1 else tree_stage([nodes[i] for i in ids])
+
+        sums = {gid: group_sum(reduced[1 + k]) for k, gid in enumerate(self.groups.values())}
+        prods = {pid: sums[gid] + 2 for (gid, _), pid in self.products.items()}
+        nums = [signed_tree_stage([prods[pid] for pid, _ in terms]) for terms in self.bases]
+        return group_sum(reduced[0]), nums
+
+    def _schedule(self, c) -> int:
+        """|num| and its sign registered, the pipelined divider (q_bits + 3 stages), the
+        output register, then the skid buffer's output register."""
+        den, nums = self._sum_stages(c)
+        quotients = [max(num + 1, den) + self.q_bits + 3 for num in nums]
+        outs = [max(quotients[b], nums[b] + 1, den) + 1 for b, _ in self.output_base]
+        return max(outs) + 1
+
+    def coefficient(self, c, base: int, rule: int) -> int:
+        """Base numerator's coefficient of ``rule`` (a signed centroid_raw value)."""
+        o, sign = self.base_rep[base]
+        return sign * int(c.centroid_raw[o][int(c.consequents[rule, o])])
+
+    def summary(self) -> dict[str, object]:
+        if self.sparse is not None:
+            combos = len(self.sparse.combos)
+            return {
+                "front_end": "sparse",
+                "combos": combos,
+                "multipliers": combos * len(self.bases),
+                "dividers": len(self.bases),
+            }
+        return {
+            "front_end": "dense",
+            "groups": len(self.groups),
+            "multipliers": len(self.products),
+            "dividers": len(self.bases),
+        }
+
+
+class FrontEndPlan:
+    """Serial (folded) rule evaluation of the centroid front end (pure Python, no HDL).
+
+    ``steps`` clocks per inference, ``slots`` rule strengths per clock.
+
+    * ``sparse`` (:func:`hw.fuzzy_common.sparse_windows` applies, e.g. the paper): one set
+      combination of the active windows per step (``slots = 1``, ``steps`` = combinations);
+      its rule and that rule's groups come from a table ROM addressed by (step, first sets).
+      A rule outside the windows has a zero membership, so ``w_r = 0`` adds nothing to a max.
+      Used only while the combinations fit in ``budget`` steps.
+    * ``dense`` (don't-care antecedents, wide windows, duplicated antecedents): every rule,
+      ``order[t][j]`` (-1 = none) in slot ``j`` of step ``t``; ``slots`` is the fewest that
+      keep ``steps <= budget`` (so the front end never sets the initiation interval); the
+      greedy order avoids two rules of one group in the same step where it can.
+    """
+
+    def __init__(self, c, groups: dict[tuple[int, ...], int], budget: int):
+        self.n_groups = len(groups)
+        self.rule_groups: list[list[int]] = [[] for _ in range(c.n_rules)]
+        for rules, gid in groups.items():
+            for r in rules:
+                self.rule_groups[r].append(gid)
+        self.sparse = sparse_windows(c)
+        if self.sparse is not None and len(self.sparse.combos) > max(1, budget):
+            self.sparse = None  # one combination per clock would set the II: dense instead
+        self.order: list[list[int]] | None = None
+        if self.sparse is not None:
+            self.slots = 1
+            self.steps = len(self.sparse.combos)
+            return
+        n = c.n_rules
+        self.slots = max(1, -(-n // max(1, budget)))
+        self.steps = max(1, -(-n // self.slots))
+        order = [[-1] * self.slots for _ in range(self.steps)]
+        used: list[set[int]] = [set() for _ in range(self.steps)]
+        fill = [0] * self.steps
+        for r in sorted(range(n), key=lambda r: -len(self.rule_groups[r])):
+            free = [t for t in range(self.steps) if fill[t] < self.slots]
+            clean = [t for t in free if not used[t] & set(self.rule_groups[r])]
+            t = (clean or free)[0]
+            order[t][fill[t]] = r
+            fill[t] += 1
+            used[t] |= set(self.rule_groups[r])
+        self.order = order
+
+    @property
+    def mode(self) -> str:
+        return "sparse" if self.sparse is not None else "dense"
+
+    def table(self, c) -> tuple[int, list[int]]:
+        """sparse: ``(step bits, words)``; word at ``step | first_0 << sb | first_1 << ...``
+        holds the group bits of that combination's rule and, above them, "rule exists"."""
+        sw = self.sparse
+        step_bits = max(1, (self.steps - 1).bit_length())
+        base_bits = sw.base_bits
+        words = []
+        for addr in range(1 << (step_bits + sum(base_bits))):
+            t = addr & ((1 << step_bits) - 1)
+            rest = addr >> step_bits
+            bases = []
+            for bb in base_bits:
+                bases.append(rest & ((1 << bb) - 1))
+                rest >>= bb
+            rule = sw.rule_for(bases, sw.combos[t]) if t < self.steps else None
+            word = 0
+            if rule is not None:
+                for g in self.rule_groups[rule]:
+                    word |= 1 << g
+                word |= 1 << self.n_groups
+            words.append(word)
+        return step_bits, words
+
+
+def lane_slots(mems: list[list[int]]) -> tuple[int, list[list[tuple[int, int]]]]:
+    """Slots of a lane: ``(P, rows)``; ``rows[k][q] = (sel, mu)``: slot ``q`` of sample ``k``
+    holds the membership of the lane's group ``q + sel`` (``0 <= sel <= groups - P``).
+
+    ``P`` = the most non-zero memberships of one sample (at least 1). With P = groups
+    (or only 2 groups) every group has its slot (``sel = 0``). A group with a zero
+    membership adds ``min(W, 0) = 0`` to the max, so leaving it out changes no bit.
+    """
+    n = len(mems[0]) if mems else 0
+    p_max = max((sum(1 for v in row if v) for row in mems), default=0)
+    if n <= 2 or p_max >= n:
+        return n, [[(0, v) for v in row] for row in mems]
+    p = max(1, p_max)
+    rows = []
+    for row in mems:
+        nz = [j for j, v in enumerate(row) if v]
+        slots = [(0, 0)] * p
+        q_prev = -1
+        for j in nz:
+            q = max(q_prev + 1, j - (n - p))
+            assert q <= j and q < p
+            slots[q] = (j - q, row[j])
+            q_prev = q
+        rows.append(slots)
+    return p, rows
+
+
+class CentroidPlan:
+    """Groups, shared output engines and per-lane tables (pure Python, no HDL)."""
+
+    def __init__(self, c):
+        self.groups = strength_groups(c)
+        m_samples, lanes = c.samples, c.lanes
+        self.block = m_samples // lanes
+        keys: dict[tuple, int] = {}
+        self.bases: list[int] = []  # base -> representative output
+        self.output_base: list[tuple[int, int]] = []
+        for o in range(len(c.output_names)):
+            curve = self._curve(c, o)
+            y = tuple(int(v) for v in c.sample_raw[o])
+            key = (curve, y)
+            mirror = (curve[::-1], tuple(-v for v in y[::-1]))
+            if key in keys:
+                self.output_base.append((keys[key], 1))
+            elif mirror in keys:
+                self.output_base.append((keys[mirror], -1))
+            else:
+                keys[key] = len(self.bases)
+                self.bases.append(o)
+                self.output_base.append((keys[key], 1))
+        # per base, per lane: (group ids, rows of memberships, rows of sample points)
+        self.lanes: list[list[tuple[list[int], list[list[int]], list[int]]]] = []
+        for o in self.bases:
+            curve = self._curve(c, o)
+            per_lane = []
+            for lane in range(lanes):
+                ks = range(lane * self.block, (lane + 1) * self.block)
+                gids = sorted({g for k in ks for g, _ in curve[k]})
+                mems = [[dict(curve[k]).get(g, 0) for g in gids] for k in ks]
+                ys = [int(c.sample_raw[o][k]) for k in ks]
+                per_lane.append((gids, mems, ys))
+            self.lanes.append(per_lane)
+        biggest = max((abs(int(v)) for arr in c.sample_raw for v in arr), default=1)
+        self.q_bits = max(1, biggest.bit_length())
+        #: engine + divider initiation interval (RoundBitDivider: q_bits + 1 clocks,
+        #: + take + load); the front end gets the rest: FE_LEAD + steps + 1 <= it
+        self.engine_ii = max(self.block, self.q_bits + 3)
+        self.front_end = FrontEndPlan(c, self.groups, self.engine_ii - FE_LEAD - 1)
+        #: RoundBitDivider: q_bits + 1 clocks
+        self.divider_cycles = self.q_bits + 1
+        self.acc_stage = self._accumulator_stage()
+        # input accepted (clock 0) -> W buffer after wstage clocks -> engine start next clock
+        # -> B issues -> accumulator after acc_stage more -> take -> divider -> load -> valid
+        wstage = FE_LEAD + self.front_end.steps + 1
+        self.latency = (
+            wstage + 1 + (self.block - 1) + self.acc_stage + 1 + 1 + self.divider_cycles + 1
+        )
+        # front end: input -> W buffer (wstage clocks), the next input is taken with it
+        self.ii = max(self.block, self.divider_cycles + 2, wstage)
+
+    def _accumulator_stage(self) -> int:
+        """Engine stage in which the last lane's num / den terms reach the accumulators.
+
+        Per active lane (skew s = its rank among the engine's lanes with groups): ROM word
+        registered in s + 2, one ``min`` per slot registered (s + 3), a max tree of one level
+        per stage; lane s enters the post-adder chain in ``base + s`` (num + 2, den + 1).
+        """
+        stages = [1]
+        for per_lane in self.lanes:
+            aggs = []
+            for gids, mems, _ys in per_lane:
+                if not gids:
+                    continue
+                skew = len(aggs)
+                slots, _rows = lane_slots(mems)
+                agg = skew + 3 if slots == 1 else tree_stage([skew + 3] * slots, 1)
+                aggs.append((skew, agg))
+            if not aggs:
+                stages.append(0)
+                continue
+            base = max(agg - skew for skew, agg in aggs)
+            last = base + aggs[-1][0]
+            stages += [last + 2, last + 1]
+        return max(stages)
+
+    def _curve(self, c, o):
+        """Per sample: sorted (group id, membership) of the sets that can contribute."""
+        sets = sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0})
+        group_of = {s: self.groups[c.rules_for(o, s)] for s in sets}
+        sm = c.sample_membership[o]
+        return tuple(
+            tuple(sorted((group_of[s], int(sm[k, s])) for s in sets if int(sm[k, s]) > 0))
+            for k in range(sm.shape[0])
+        )
+
+    def summary(self) -> dict[str, int]:
+        return {
+            "groups": len(self.groups),
+            "engines": len(self.bases),
+            "active_lanes": sum(1 for b in self.lanes for lane in b if lane[0]),
+            "front_end": self.front_end.mode,
+            "steps": self.front_end.steps,
+            "slots": self.front_end.slots,
+        }
+
+
+class HopfieldPlan:
+    """Schedule of :class:`hw.hopfield.HopfieldCore` (one vector at a time, data dependent):
+    ``o.valid`` rises ``latency(I)`` clocks after the accepting edge for ``I`` iterations
+    run; back to back with ``o.ready`` high a vector takes ``ii(I)`` clocks."""
+
+    def __init__(self, spec):
+        self.neurons = spec.neurons
+        self.max_iterations = spec.max_iterations
+
+    def latency(self, iterations: int, mode: str = "sync") -> int:
+        """Clocks from the accepting edge to ``o.valid``: one per iteration (sync) or per
+        neuron update (async: N a sweep)."""
+        return iterations * (self.neurons if mode == "async" else 1)
+
+    def ii(self, iterations: int, mode: str = "sync") -> int:
+        """Clocks per vector back to back: the recall, the output handshake, the accept."""
+        return self.latency(iterations, mode) + 2
+
+
+def plan_for(source):
+    """The plan of the core for ``source``: :class:`golden.fixed.FixedConstants` (by its
+    ``architecture``) or a :class:`golden.hopfield_spec.HopfieldSpec`."""
+    arch = getattr(source, "architecture", None)
+    if arch == "wavg":
+        return WavgPlan(source)
+    if arch == "centroid":
+        return CentroidPlan(source)
+    if arch is None and hasattr(source, "neurons"):
+        return HopfieldPlan(source)
+    raise ValueError(f"no core for architecture {arch!r}")
