@@ -44,7 +44,7 @@ BUS_CASES = {
     ],
 )
 def test_axil_top_fuzzy(tmp_path, config):
-    from hw.build import make_core
+    from hw.plans import plan_for
 
     cfg = ROOT / "golden" / "configs" / config
     spec = load_spec("paper")
@@ -60,10 +60,10 @@ def test_axil_top_fuzzy(tmp_path, config):
         "inference_by_polling",
     }
     # the edge accepting the START write is edge 0: the START pulse register (edge 0) and
-    # the pending register (edge 1) offer the input in cycle 2, the core's m_valid comes
-    # `latency` cycles after its input cycle (hw/fuzzy_wavg.py), and the edge ending that
+    # the pending register (edge 1) offer the input in cycle 2, the core's o.valid comes
+    # `latency` cycles after its input cycle (hw/plans.py), and the edge ending that
     # cycle sets DONE: edge latency + 2
-    latency = make_core(c).latency
+    latency = plan_for(c).latency
     assert read_trace(tmp_path)["start_to_done_clocks"] == latency + 2
 
 
