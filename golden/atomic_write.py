@@ -182,7 +182,11 @@ def _check_replaceable(target: Path, field: str, owned: tuple[str, ...]) -> None
 
 @contextlib.contextmanager
 def atomic_folder(
-    path: str | Path, *, field: str | None = None, owned: tuple[str, ...] = ()
+    path: str | Path,
+    *,
+    field: str | None = None,
+    owned: tuple[str, ...] = (),
+    keep_existing: bool = False,
 ) -> Iterator[Path]:
     """Yield an empty temporary sibling folder of ``path``; when the block ends without an
     exception it replaces ``path`` whole, else it is deleted and ``path`` is untouched.
@@ -191,6 +195,9 @@ def atomic_folder(
     ``owned`` file names (an earlier run's, e.g. ``manifest.json``); anything else is
     refused (``field``: the name in the message, default the path). A symlink to a folder
     is followed. Concurrent runs onto one ``path`` each swap in a whole folder (last wins).
+
+    With ``keep_existing`` a ``path`` that exists when the block ends is kept and the new
+    folder dropped (first wins): for caches that other processes may be reading.
     """
     given = Path(path)
     field = field or str(given)
@@ -206,7 +213,9 @@ def atomic_folder(
         (tmp / FOLDER_MARKER).write_bytes(b"")
         os.chmod(tmp, _mode_for(target, 0o777))
         with _locked(target.parent / f".{target.name}.lock"):
-            if target.exists() and _exchange(tmp, target):
+            if keep_existing and target.exists():
+                shutil.rmtree(tmp, ignore_errors=True)
+            elif target.exists() and _exchange(tmp, target):
                 shutil.rmtree(tmp, ignore_errors=True)  # tmp now holds the old folder
             else:
                 if target.exists():

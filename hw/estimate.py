@@ -67,13 +67,13 @@ def _config_identity(config: FixedConfig) -> dict:
 
 def estimate_key(spec: FisSpec, config: FixedConfig) -> str:
     """SHA-256 (hex) naming the cache entry of ``(spec, config)``."""
-    from hw.emit import tool_versions
+    from golden.tool_versions import RTL_TOOLS, tool_versions
 
     doc = {
         "spec": repr(dataclasses.replace(spec, source="", source_sha256="")),
         "config": _config_identity(config),
         "sources": source_digest(),
-        "tools": tool_versions(),
+        "tools": tool_versions(RTL_TOOLS),
     }
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()
 

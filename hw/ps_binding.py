@@ -15,8 +15,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from golden.errors import UserError
-from golden.names import clean_identifier
 from golden.vectors import WordLayout
+from hw.regmap import c_name
 
 __all__ = [
     "c_comment_safe",
@@ -24,10 +24,6 @@ __all__ = [
     "render_ps_binding",
     "write_ps_headers",
 ]
-
-
-def _c_name(text: str) -> str:
-    return clean_identifier(text).upper()
 
 
 def fuzzy_core_register_map(spec, config):
@@ -68,8 +64,8 @@ def render_ps_binding(rmap, input_layout: WordLayout, expected_layout: WordLayou
         reg = by_signal.get(f"m_{f.name}")
         if reg is not None:
             row = f"{p}_{reg.name}_OFFSET, 0u, {f.width}u, {int(f.signed)}u"
-        elif _c_name(f.name) in flag_fields:
-            name = _c_name(f.name)
+        elif c_name(f.name) in flag_fields:
+            name = c_name(f.name)
             row = f"{p}_FLAGS_OFFSET, {p}_FLAGS_{name}_SHIFT, 1u, 0u"
         else:
             raise UserError(f"{rmap.core}: no register holds vector expected field {f.name!r}")

@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.names import clean_identifier
 from golden.spec_loader import load_spec
+from hw.regmap import c_name
 from sim.runner import CocotbResults, run_cocotb
 
 __all__ = [
@@ -53,10 +53,6 @@ def expected_id(spec_sha256: str, config_path: Path) -> int:
     return int(hashlib.sha256((spec_sha256 + config_sha).encode()).hexdigest()[:8], 16)
 
 
-def _reg_name(text: str) -> str:
-    return clean_identifier(text).upper()
-
-
 def write_axil_tb_config(
     spec, config_path: Path, constants, core, regmap, x_raw: np.ndarray, path: Path
 ) -> Path:
@@ -84,10 +80,10 @@ def write_axil_tb_config(
         "id": expected_id(spec.source_sha256, config_path),
         "info": info,
         "inputs": [
-            [f"IN_{_reg_name(n)}", f.width]
+            [f"IN_{c_name(n)}", f.width]
             for n, f in zip(c.input_names, c.input_formats, strict=True)
         ],
-        "outputs": [f"OUT_{_reg_name(n)}" for n in c.output_names],
+        "outputs": [f"OUT_{c_name(n)}" for n in c.output_names],
         "vectors": vectors,
     }
     path = Path(path).resolve()
@@ -136,13 +132,13 @@ def fuzzy_runs(constants, regmap, x_raw: np.ndarray) -> list[dict]:
     runs = []
     for k in range(len(x_raw)):
         writes = [
-            [offsets[f"IN_{_reg_name(n)}"], int(x_raw[k][i]) & ((1 << f.width) - 1)]
+            [offsets[f"IN_{c_name(n)}"], int(x_raw[k][i]) & ((1 << f.width) - 1)]
             for i, (n, f) in enumerate(zip(c.input_names, c.input_formats, strict=True))
         ]
         flags = sum(int(res.input_saturated[k, i]) << i for i in range(len(c.input_names)))
         flags |= int(res.no_rule_fired[k]) << len(c.input_names)
         expect = [
-            [offsets[f"OUT_{_reg_name(n)}"], int(res.outputs_raw[k, o]) & 0xFFFF_FFFF]
+            [offsets[f"OUT_{c_name(n)}"], int(res.outputs_raw[k, o]) & 0xFFFF_FFFF]
             for o, n in enumerate(c.output_names)
         ]
         expect.append([offsets["FLAGS"], flags])

@@ -29,10 +29,6 @@ __all__ = [
 ]
 
 
-def _atomic_write(path: Path, data: bytes) -> None:
-    write_bytes_atomic(path, data)
-
-
 def controller_run(
     controller: str, disturbance: str, *, spec: str | None, fixed: str | None, cfg, seed: int = 0
 ) -> Trace:
@@ -201,6 +197,6 @@ def write_run(out_dir, tr: Trace, met: dict, *, title: str, info: dict) -> list[
     summary = {**info, **json_metrics(met)}
     files["metrics.json"] = (json.dumps(summary, indent=2) + "\n").encode()
     for name, data in files.items():
-        _atomic_write(out / name, data)
+        write_bytes_atomic(out / name, data)
         written.append(out / name)
     return written

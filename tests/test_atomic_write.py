@@ -148,3 +148,15 @@ def test_concurrent_writers_never_mix_folders(tmp_path):
     assert len(texts) == 1 and texts.pop().endswith("-14")
     leftovers = [p.name for p in tmp_path.iterdir() if p.name not in ("shared", ".shared.lock")]
     assert leftovers == []
+
+
+def test_keep_existing_lets_the_first_folder_win(tmp_path):
+    target = tmp_path / "cache"
+    with atomic_folder(target, keep_existing=True) as tmp:
+        (tmp / "a.o").write_text("first")
+    with atomic_folder(target, keep_existing=True) as tmp:
+        (tmp / "a.o").write_text("second")
+        (tmp / "b.o").write_text("second")
+    assert sorted(p.name for p in target.iterdir()) == [".octofuzz-output", "a.o"]
+    assert (target / "a.o").read_text() == "first"
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".cache.new-")] == []

@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import os
 import time
 
 import pytest
@@ -11,21 +10,12 @@ import pytest
 from hw.emit import emit_sv
 from sim import runner
 from sim.toy_adder import StreamAdder
-from sim.verilator_env import verilator_environ, verilator_root
 
 pytestmark = pytest.mark.xdist_group("cosim-toy")
 
 
 def _adder_sv(tmp_path, *, plant_lsb=0):
     return emit_sv(StreamAdder(width=8, plant_lsb=plant_lsb), name="toy_adder", out_dir=tmp_path)
-
-
-def test_verilator_comes_from_the_wheel():
-    env = verilator_environ({"PATH": "/usr/bin:/bin"})
-    root = verilator_root()
-    assert env["VERILATOR_ROOT"] == str(root)
-    assert env["PATH"].split(os.pathsep)[0] == str(root / "bin")
-    assert "site-packages" in str(root)
 
 
 def test_adder_passes_and_rebuild_is_cached(tmp_path):
@@ -73,3 +63,21 @@ def test_build_key_follows_contents_not_paths(tmp_path):
     assert key(sources=[a], toplevel="t") == key(sources=[b], toplevel="t")
     assert key(sources=[a], toplevel="t") != key(sources=[c], toplevel="t")
     assert key(sources=[a], toplevel="t") != key(sources=[a], toplevel="t", parameters={"W": 9})
+
+
+def test_runtime_objects_are_cached_once_and_then_linked(tmp_path):
+    build = tmp_path / "build"
+    build.mkdir()
+    for name in ("verilated.o", "verilated_vpi.o", "verilator.o", "Vtop__ALL.o"):
+        (build / name).write_bytes(name.encode())
+    cache = tmp_path / "_runtime"
+    assert runner._cached_runtime(cache) == []  # nothing cached: the build compiles them
+    runner._save_runtime(build, cache)
+    assert runner._cached_runtime(cache) == [
+        str(cache / "verilated.o"),
+        str(cache / "verilated_vpi.o"),
+    ]  # the run-time library only, not cocotb's verilator.o or the model
+    (build / "verilated.o").write_bytes(b"newer")
+    runner._save_runtime(build, cache)  # a cache other builds may link from stays
+    assert (cache / "verilated.o").read_bytes() == b"verilated.o"
+

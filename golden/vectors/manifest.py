@@ -9,14 +9,13 @@ every file. No time stamp and no absolute path: two runs give the same bytes.
 from __future__ import annotations
 
 import hashlib
-import importlib.metadata
 import json
 import os
-import platform
 from pathlib import Path
 
 from golden.atomic_write import write_bytes_atomic
 from golden.errors import UserError
+from golden.tool_versions import VECTOR_TOOLS, tool_versions
 from golden.vectors.sets import VectorParams, VectorSet
 from golden.vectors.writers import FILE_FORMATS, FORMAT_VERSION, render_all
 
@@ -27,24 +26,11 @@ __all__ = [
     "params_from_source",
     "build_manifest",
     "write_vector_set",
-    "tool_versions",
     "params_of",
 ]
 
 MANIFEST = "manifest.json"
 GENERATOR = "octofuzz vectors"
-
-
-def tool_versions() -> dict[str, str]:
-    """Versions of what computes the vectors (octofuzz, numpy, Python)."""
-    out = {}
-    for dist in ("octofuzz", "numpy"):
-        try:
-            out[dist] = importlib.metadata.version(dist)
-        except importlib.metadata.PackageNotFoundError:
-            out[dist] = "unknown"
-    out["python"] = platform.python_version()
-    return out
 
 
 def portable_source(source: str) -> str:
@@ -86,7 +72,7 @@ def build_manifest(vs: VectorSet, files: dict[str, bytes]) -> dict:
             "inputs_width": vs.input_layout.width,
             "expected_width": vs.expected_layout.width,
         },
-        "tools": tool_versions(),
+        "tools": tool_versions(VECTOR_TOOLS),
         "files": [
             {
                 "file": name,

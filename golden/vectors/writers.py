@@ -20,12 +20,11 @@ from __future__ import annotations
 
 import hashlib
 import io
-import re
 import zipfile
 
 import numpy as np
 
-from golden.names import raw_name
+from golden.names import clean_identifier, raw_name
 from golden.vectors.layout import Field, WordLayout
 from golden.vectors.sets import VectorSet
 
@@ -110,7 +109,8 @@ def render_coe(vs: VectorSet, stream: str) -> bytes:
 
 
 def _c_ident(name: str) -> str:
-    return re.sub(r"[^A-Za-z0-9]", "_", name).upper()
+    """``name`` as an upper-case C macro part (a leading digit kept: it follows a prefix)."""
+    return clean_identifier(name, digit_first=True).upper()
 
 
 def _c_type(layouts: tuple[WordLayout, ...]) -> str:

@@ -38,7 +38,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from golden.atomic_write import write_text_atomic
+from golden.atomic_write import write_bytes_atomic, write_text_atomic
 from golden.errors import UserError
 from golden.vision.image_io import write_png
 
@@ -339,9 +339,7 @@ def generate_dataset(
             scene = draw_curb_scene(seed, i, width, height)
         if scene.jpeg is not None:
             name = f"curb_{i:04d}.jpg"
-            tmp = out / (name + ".tmp")
-            tmp.write_bytes(scene.jpeg)
-            tmp.replace(out / name)
+            write_bytes_atomic(out / name, scene.jpeg)
         else:
             name = f"curb_{i:04d}.png"
             write_png(out / name, scene.image)
