@@ -12,7 +12,8 @@ import time
 import numpy as np
 
 from golden.hopfield import MODES, all_ternary_vectors, recall_batch_raw, recall_float
-from golden.hopfield_spec import builtin_hopfield_specs, load_hopfield_spec
+from golden.hopfield_spec import load_hopfield_spec
+from golden.spec_source import builtin_names
 
 __all__ = ["main"]
 
@@ -30,7 +31,7 @@ def _float_loop(spec, vectors, *, mode):
 
 def main() -> int:
     print(f"{'network':<16} {'mode':<6} {'inputs':>7} {'batch int /s':>14} {'float loop /s':>14}")
-    for name in builtin_hopfield_specs():
+    for name in builtin_names("hopfield"):
         spec = load_hopfield_spec(name)
         if spec.neurons <= 8:
             x = all_ternary_vectors(spec.neurons)

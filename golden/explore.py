@@ -33,12 +33,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from golden.errors import ConfigError, UserError
-from golden.fixed.config import ARCHITECTURES, parse_fixed_config, resolve_config_path
+from golden.fixed.config import ARCHITECTURES, parse_fixed_config
 from golden.fixed.constants import build_constants
 from golden.fixed.quant import QuantReport, quant_errors
 from golden.qformat import MAX_WIDTH, ROUNDING_MODES, QFormat
 from golden.source_digest import python_sources_digest
 from golden.spec import FisSpec
+from golden.spec_source import load_source
 
 __all__ = [
     "PARAMETERS",
@@ -200,13 +201,8 @@ def parse_budget(text: str, spec: FisSpec) -> Budget:
 
 def load_base_doc(path_or_name) -> tuple[dict, Path]:
     """The base config's TOML document (a file or built-in config name) and its path."""
-    import tomllib
-
-    path = resolve_config_path(path_or_name)
-    try:
-        return tomllib.loads(path.read_text(encoding="utf-8")), path
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{path_or_name}: not valid TOML: {exc}") from None
+    src = load_source(path_or_name, "config")
+    return src.toml(), src.path
 
 
 def _range_format(signed: bool, width: int, lo: float, hi: float) -> QFormat | None:

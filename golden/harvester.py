@@ -13,7 +13,7 @@ Equation 2, the power a matched resistive load takes, per harvester volume::
 
 ``R`` comes from the wire length that the turns and the core's perimeter imply.
 Parameters live in a TOML spec (built-in ``harvester-paper`` =
-``golden/specs/harvester-paper.toml``), each named with its unit; see
+``golden/specs/harvester/harvester-paper.toml``), each named with its unit; see
 ``docs/harvester.md`` for the derivation of the values the paper leaves out.
 Spec problems raise :class:`golden.errors.SpecError` as one line
 ``FILE: FIELD: reason``; bad overrides raise :class:`golden.errors.UserError`.
@@ -22,7 +22,6 @@ Spec problems raise :class:`golden.errors.SpecError` as one line
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -30,11 +29,11 @@ from typing import Any
 import numpy as np
 
 from golden.errors import SpecError, UserError, shown_key
+from golden.spec_source import load_source
 
 __all__ = [
     "MU_0_H_PER_M",
     "G_M_PER_S2",
-    "BUILTIN_DIR",
     "CoreSpec",
     "CoilSpec",
     "LineSpec",
@@ -70,8 +69,6 @@ __all__ = [
 MU_0_H_PER_M = 1.25663706212e-6
 #: Standard gravity (m/s^2).
 G_M_PER_S2 = 9.80665
-#: Built-in harvester specs: ``NAME`` resolves to ``BUILTIN_DIR / "NAME.toml"``.
-BUILTIN_DIR = Path(__file__).resolve().parent / "specs"
 
 _SHAPES = ("circle", "square")
 _TURN_LENGTHS = ("core_perimeter", "layered_mean")
@@ -268,30 +265,11 @@ class _Reader:
         return value
 
 
-def _resolve(path_or_name: str | Path) -> tuple[Path, str]:
-    text = str(path_or_name)
-    path = Path(text)
-    if path.is_file():
-        return path, text
-    builtin = BUILTIN_DIR / f"{text}.toml"
-    if "/" not in text and builtin.is_file():
-        return builtin, f"builtin:{text}"
-    if path.exists():
-        raise SpecError(f"{text}: spec: not a regular file")
-    raise SpecError(f"{text}: spec: no such file and no built-in harvester spec of that name")
-
-
 def load_harvester_spec(path_or_name: str | Path = "harvester-paper") -> HarvesterSpec:
     """Load and validate a harvester TOML (a path or a built-in name)."""
-    path, source = _resolve(path_or_name)
-    label = str(path_or_name)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecError(f"{label}: toml: {str(exc).splitlines()[0]}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(f"{label}: file: cannot read ({exc.__class__.__name__})") from None
-    r = _Reader(data, label)
+    src = load_source(path_or_name, "harvester")
+    source, label = src.source, src.label
+    r = _Reader(src.toml(), label)
     core = CoreSpec(
         material=r.text("core.material", "core material", default="unnamed"),
         relative_permeability=r.number(

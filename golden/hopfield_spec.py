@@ -10,29 +10,26 @@ A spec is a small TOML file with one ``[hopfield]`` table::
     memories = [[1, -1, 1], [-1, 1, -1]]
     max_iterations = 8
 
-Built-in specs live in ``golden/specs/hopfield-*.toml`` and are named without
-the extension (``hopfield-paper`` is the paper's network, Figure 9).
+Built-in specs live in ``golden/specs/hopfield/`` and are named without the
+extension (``hopfield-paper`` is the paper's network, Figure 9).
 """
 
 from __future__ import annotations
 
-import hashlib
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from golden.errors import SpecError, shown_key
+from golden.spec_source import load_source
 
 __all__ = [
     "HopfieldSpec",
     "MAX_ITERATIONS_LIMIT",
     "MAX_NEURONS",
-    "builtin_hopfield_specs",
     "load_hopfield_spec",
     "parse_hopfield_spec",
 ]
 
-SPEC_DIR = Path(__file__).resolve().parent / "specs"
 #: Largest iteration cap a spec may ask for (the RTL counter is sized from the cap).
 MAX_ITERATIONS_LIMIT = 65535
 #: Largest network a spec may describe (the RTL is fully parallel: N^2 weight taps).
@@ -59,32 +56,11 @@ class HopfieldSpec:
     source_sha256: str = ""
 
 
-def builtin_hopfield_specs() -> list[str]:
-    """Names of the built-in specs (``golden/specs/hopfield-*.toml`` without ``.toml``)."""
-    return sorted(p.stem for p in SPEC_DIR.glob("hopfield-*.toml"))
-
-
 def load_hopfield_spec(path_or_builtin_name: str | Path) -> HopfieldSpec:
-    """Load and validate a Hopfield spec from a TOML path or a built-in name."""
-    text_name = str(path_or_builtin_name)
-    path = Path(text_name)
-    if not path.is_file():
-        builtin = SPEC_DIR / f"{text_name}.toml"
-        if "/" not in text_name and builtin.is_file():
-            path = builtin
-        else:
-            names = ", ".join(builtin_hopfield_specs())
-            raise SpecError(
-                f"{text_name}: no such file or built-in Hopfield spec (built-ins: {names})"
-            )
-    data = path.read_bytes()
-    try:
-        doc = tomllib.loads(data.decode("utf-8"))
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise SpecError(f"{path}: not valid TOML: {exc}") from None
-    return parse_hopfield_spec(
-        doc, source=str(path), source_sha256=hashlib.sha256(data).hexdigest()
-    )
+    """Load and validate a Hopfield spec from a TOML path or a built-in name
+    (:mod:`golden.spec_source`, kind ``hopfield``)."""
+    src = load_source(path_or_builtin_name, "hopfield")
+    return parse_hopfield_spec(src.toml(), source=src.source, source_sha256=src.sha256)
 
 
 def _int_field(table: dict, key: str, where: str, lo: int, hi: int) -> int:

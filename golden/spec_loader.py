@@ -2,18 +2,16 @@
 """Load and validate a fuzzy spec: TOML (``docs/spec-format.md``) or MATLAB ``.fis``.
 
 ``load_spec(path_or_name)`` accepts a file path or the name of a built-in spec
-(``paper`` = ``golden/specs/paper.toml``). Every problem is reported as a
-:class:`golden.errors.SpecError` with one line ``FILE: FIELD: reason``, where
-FIELD is a TOML path such as ``inputs[0].sets.NS`` or ``rules.rows[12][3]``
-(indices count from 0, like TOML arrays).
+(``paper`` = ``golden/specs/fuzzy/paper.toml``, see :mod:`golden.spec_source`). Every
+problem is reported as a :class:`golden.errors.SpecError` with one line
+``FILE: FIELD: reason``, where FIELD is a TOML path such as ``inputs[0].sets.NS`` or
+``rules.rows[12][3]`` (indices count from 0, like TOML arrays).
 """
 
 from __future__ import annotations
 
-import hashlib
 import math
 import re
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -30,21 +28,17 @@ from golden.spec import (
     Rule,
     Variable,
 )
+from golden.spec_source import load_source
 
 __all__ = [
-    "BUILTIN_DIR",
     "DEFAULT_RESOLUTION",
     "DONT_CARE",
     "MAX_MAGNITUDE",
-    "builtin_names",
-    "resolve_spec_path",
     "load_spec",
     "spec_from_mapping",
     "validate_spec",
 ]
 
-#: Directory of the built-in specs: ``NAME`` resolves to ``BUILTIN_DIR / "NAME.toml"``.
-BUILTIN_DIR = Path(__file__).resolve().parent / "specs"
 #: Samples per output universe when ``[fis].resolution`` is absent.
 DEFAULT_RESOLUTION = 2101
 #: Rule cell meaning "don't care" (input) or "no consequent" (output).
@@ -64,52 +58,17 @@ MAX_GBELL_SLOPE = 1000.0
 _NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
-def builtin_names() -> list[str]:
-    """Names of the built-in fuzzy specs (``golden/specs/*.toml`` with a ``[fis]`` table; the
-    folder also holds the Hopfield and harvester specs, which have their own loaders)."""
-    return sorted(
-        p.stem for p in BUILTIN_DIR.glob("*.toml") if "fis" in tomllib.loads(p.read_text())
-    )
-
-
-def resolve_spec_path(path_or_name: str | Path) -> tuple[Path, str]:
-    """The file behind ``path_or_name`` and its ``source`` label (path or ``builtin:NAME``)."""
-    text = str(path_or_name)
-    path = Path(text)
-    if path.is_file():
-        return path, text
-    if _NAME_RE.match(text.replace("-", "_")) and (BUILTIN_DIR / f"{text}.toml").is_file():
-        return BUILTIN_DIR / f"{text}.toml", f"builtin:{text}"
-    if path.exists():
-        raise SpecError(f"{text}: spec: not a regular file")
-    raise SpecError(
-        f"{text}: spec: no such file and no built-in spec of that name "
-        f"(built-ins: {', '.join(builtin_names()) or 'none'})"
-    )
-
-
 def load_spec(path_or_name: str | Path) -> FisSpec:
-    """Load, validate and return the spec at a path (``.toml`` or ``.fis``) or a built-in name."""
-    path, source = resolve_spec_path(path_or_name)
-    label = str(path_or_name)
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise SpecError(f"{label}: spec: cannot read: {exc.strerror or exc}") from None
-    sha = hashlib.sha256(data).hexdigest()
-    if path.suffix.lower() == ".fis":
+    """Load, validate and return the spec at a path (``.toml`` or ``.fis``) or a built-in name
+    (:mod:`golden.spec_source`, kind ``fuzzy``)."""
+    src = load_source(path_or_name, "fuzzy")
+    if src.path.suffix.lower() == ".fis":
         from golden.fis_matlab import parse_fis  # local import: only .fis users need it
 
-        return parse_fis(data, label=label, source=source, source_sha256=sha)
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise SpecError(f"{label}: file: not UTF-8 text (byte {exc.start})") from None
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecError(f"{label}: toml: {str(exc).splitlines()[0]}") from None
-    return spec_from_mapping(doc, label=label, source=source, source_sha256=sha)
+        return parse_fis(src.data, label=src.label, source=src.source, source_sha256=src.sha256)
+    return spec_from_mapping(
+        src.toml(), label=src.label, source=src.source, source_sha256=src.sha256
+    )
 
 
 # --------------------------------------------------------------------------- validation helpers

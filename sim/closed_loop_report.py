@@ -16,8 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from golden.atomic_write import write_bytes_atomic
 from sim.closed_loop import DISTURBANCES, SETTLE_BAND_DEG, metrics
-from sim.closed_loop_output import _atomic_write, controller_run, json_metrics, write_run
+from sim.closed_loop_output import controller_run, json_metrics, write_run
 
 __all__ = ["PAPER_FUZZY_S", "PAPER_PID_S", "ROWS", "build_report", "table4_slew_time_s"]
 
@@ -124,15 +125,15 @@ def build_report(cfg, out_dir, *, include_rtl: bool = True, seed: int = 0):
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100)
     plt.close(fig)
-    _atomic_write(out / "overview.png", buf.getvalue())
+    write_bytes_atomic(out / "overview.png", buf.getvalue())
 
     # tables
     csv_buf = io.StringIO()
     w = csv.DictWriter(csv_buf, fieldnames=list(results[0]), lineterminator="\n")
     w.writeheader()
     w.writerows(results)
-    _atomic_write(out / "summary.csv", csv_buf.getvalue().encode())
-    _atomic_write(out / "summary.json", (json.dumps(results, indent=2) + "\n").encode())
+    write_bytes_atomic(out / "summary.csv", csv_buf.getvalue().encode())
+    write_bytes_atomic(out / "summary.json", (json.dumps(results, indent=2) + "\n").encode())
 
     lines = [
         "# Closed-loop octocopter: settling after each disturbance",
@@ -187,5 +188,5 @@ def build_report(cfg, out_dir, *, include_rtl: bool = True, seed: int = 0):
         "",
     ]
     text = "\n".join(lines)
-    _atomic_write(out / "report.md", text.encode())
+    write_bytes_atomic(out / "report.md", text.encode())
     return text, results

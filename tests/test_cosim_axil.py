@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_builtin_spec_hash_is_the_file_hash():
     # the ID register hashes the spec's SHA-256: for the built-in spec, that of its file
     spec = load_spec("paper")
-    data = (ROOT / "golden" / "specs" / "paper.toml").read_bytes()
+    data = (ROOT / "golden" / "specs" / "fuzzy" / "paper.toml").read_bytes()
     assert spec.source_sha256 == hashlib.sha256(data).hexdigest()
 
 

@@ -9,15 +9,15 @@ import tomli_w
 
 from golden.errors import ConfigError
 from golden.fixed import build_constants, load_fixed_config
-from golden.fixed.config import CONFIG_DIR
 from golden.qformat import QFormat
 from golden.spec_loader import load_spec
+from golden.spec_source import KIND_DIRS
 
 SPEC = load_spec("paper")
 
 
 def _base(name="paper-q"):
-    return tomllib.loads((CONFIG_DIR / f"{name}.toml").read_text())
+    return tomllib.loads((KIND_DIRS["config"] / f"{name}.toml").read_text())
 
 
 def _write(tmp_path, doc, name="c.toml"):
@@ -38,7 +38,7 @@ def test_shipped_configs_load(name):
     cfg = load_fixed_config(name, SPEC)
     assert cfg.name == name
     assert cfg.architecture == ("wavg" if name.endswith("wavg") else "centroid")
-    same = load_fixed_config(CONFIG_DIR / f"{name}.toml", SPEC)
+    same = load_fixed_config(KIND_DIRS["config"] / f"{name}.toml", SPEC)
     assert same.input_formats == cfg.input_formats
 
 
@@ -207,14 +207,16 @@ def test_wavg_refuses_centroid_table(tmp_path):
 def test_not_toml_and_missing_file(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("[fixed\n")
-    with pytest.raises(ConfigError, match=rf"^{bad}: not valid TOML: "):
+    with pytest.raises(ConfigError, match=rf"^{bad}: toml: "):
         load_fixed_config(bad, SPEC)
-    with pytest.raises(ConfigError, match=r"^nope\.toml: no such file or built-in config"):
+    with pytest.raises(
+        ConfigError, match=r"^nope\.toml: config: no such file and no built-in config "
+    ):
         load_fixed_config("nope.toml", SPEC)
 
 
 def test_spec_fit_checks(tmp_path):
-    spec_text = (CONFIG_DIR.parent / "specs" / "paper.toml").read_text()
+    spec_text = (KIND_DIRS["fuzzy"] / "paper.toml").read_text()
     mom = tmp_path / "mom.toml"
     mom.write_text(spec_text.replace('defuzz = "centroid"', 'defuzz = "mom"'))
     with pytest.raises(ConfigError) as info:

@@ -10,9 +10,9 @@ import pytest
 import tomli_w
 
 from golden.fixed import FixedModel, evaluate_fixed, model_for
-from golden.fixed.config import CONFIG_DIR
 from golden.reference import infer
 from golden.spec_loader import load_spec
+from golden.spec_source import KIND_DIRS
 
 SPEC = load_spec("paper")
 PL = SPEC.outputs[0].set_index("PL")
@@ -169,7 +169,7 @@ def test_no_rule_fired_gives_midpoint_and_flag(tmp_path, arch):
 
 
 def _variant(tmp_path, replacements, name="variant.toml"):
-    text = (CONFIG_DIR.parent / "specs" / "paper.toml").read_text()
+    text = (KIND_DIRS["fuzzy"] / "paper.toml").read_text()
     for old, new in replacements:
         assert old in text
         text = text.replace(old, new)
@@ -179,7 +179,7 @@ def _variant(tmp_path, replacements, name="variant.toml"):
 
 
 def _config(tmp_path, edits, base="paper-q"):
-    doc = tomllib.loads((CONFIG_DIR / f"{base}.toml").read_text())
+    doc = tomllib.loads((KIND_DIRS["config"] / f"{base}.toml").read_text())
     for table, values in edits.items():
         doc.setdefault(table, {}).update(values)
     path = tmp_path / "cfg.toml"

@@ -4,15 +4,15 @@
 import json
 import math
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
 from golden import harvester as h
 from golden.errors import SpecError, UserError
+from golden.spec_source import KIND_DIRS
 from octofuzz import cli
 
-PAPER_TOML = Path(h.BUILTIN_DIR) / "harvester-paper.toml"
+PAPER_TOML = KIND_DIRS["harvester"] / "harvester-paper.toml"
 
 
 @pytest.fixture(scope="module")

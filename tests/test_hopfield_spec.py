@@ -4,11 +4,12 @@
 import pytest
 
 from golden.errors import SpecError
-from golden.hopfield_spec import builtin_hopfield_specs, load_hopfield_spec
+from golden.hopfield_spec import load_hopfield_spec
+from golden.spec_source import builtin_names
 
 
 def test_builtins_listed_and_loadable():
-    names = builtin_hopfield_specs()
+    names = builtin_names("hopfield")
     assert {"hopfield-paper", "hopfield-n8", "hopfield-n16"} <= set(names)
     sizes = {name: load_hopfield_spec(name).neurons for name in names}
     assert sizes["hopfield-n8"] == 8 and sizes["hopfield-n16"] == 16
@@ -63,7 +64,7 @@ def test_missing_table_and_bad_toml(tmp_path):
     with pytest.raises(SpecError, match=r"hopfield: missing \[hopfield\] table"):
         load_hopfield_spec(path)
     path.write_text("[hopfield\n")
-    with pytest.raises(SpecError, match="not valid TOML"):
+    with pytest.raises(SpecError, match=r"a\.toml: toml: "):
         load_hopfield_spec(path)
 
 
@@ -71,6 +72,6 @@ def test_unknown_builtin_lists_the_builtins():
     with pytest.raises(SpecError) as info:
         load_hopfield_spec("hopfield-nope")
     assert str(info.value).startswith(
-        "hopfield-nope: no such file or built-in Hopfield spec (built-ins: "
+        "hopfield-nope: spec: no such file and no built-in Hopfield spec of that name (built-ins: "
     )
     assert "hopfield-paper" in str(info.value)

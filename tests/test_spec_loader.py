@@ -309,9 +309,9 @@ def test_the_example_in_docs_loads(tmp_path):
 
 
 def test_builtin_names_are_the_fuzzy_specs_only():
-    from golden.spec_loader import builtin_names
+    from golden.spec_source import builtin_names
 
-    names = builtin_names()
+    names = builtin_names("fuzzy")
     assert {"paper", "paper-rate"} <= set(names)
     assert not any(n.startswith(("hopfield", "harvester")) for n in names)
     for name in names:

@@ -128,7 +128,7 @@ def test_manifest_hashes_counts_seed_and_sources(fuzzy_dir):
         assert entry["bytes"] == len(data)
     assert manifest["count"] == 200 and manifest["seed"] == 7
     assert manifest["config"]["sha256"] == hashlib.sha256(CONFIG.read_bytes()).hexdigest()
-    spec_file = ROOT / "golden" / "specs" / "paper.toml"
+    spec_file = ROOT / "golden" / "specs" / "fuzzy" / "paper.toml"
     assert manifest["spec"]["sha256"] == hashlib.sha256(spec_file.read_bytes()).hexdigest()
     assert manifest["tools"]["numpy"] == np.__version__
     assert manifest["layout"]["expected_width"] == 8 * 16 + 3

@@ -8,8 +8,6 @@ Checks that need the constants (accumulator worst cases) run in
 
 from __future__ import annotations
 
-import hashlib
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,20 +15,17 @@ from typing import Any
 from golden.errors import ConfigError, shown_key
 from golden.qformat import MAX_WIDTH, ROUNDING_MODES, QFormat
 from golden.spec import FisSpec
+from golden.spec_source import load_source
 
 __all__ = [
     "ARCHITECTURES",
     "RoundingModes",
     "FixedConfig",
-    "CONFIG_DIR",
-    "builtin_config_names",
-    "resolve_config_path",
     "parse_fixed_config",
     "load_fixed_config",
 ]
 
 ARCHITECTURES = ("centroid", "wavg")
-CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 #: Widest input word: its membership ROM has 2**width rows.
 MAX_INPUT_WIDTH = 20
 MAX_SAMPLES = 65536
@@ -72,27 +67,6 @@ class FixedConfig:
     spec_name: str = ""
     source: str = "<config>"
     source_sha256: str = ""
-
-
-def builtin_config_names() -> list[str]:
-    """Names of the configs shipped in ``golden/configs`` (file stems)."""
-    return sorted(p.stem for p in CONFIG_DIR.glob("*.toml"))
-
-
-def resolve_config_path(path_or_name: str | Path) -> Path:
-    """An existing file path, or the built-in config of that name."""
-    path = Path(path_or_name)
-    if path.is_file():
-        return path
-    if path.exists():
-        raise ConfigError(f"{path_or_name}: not a regular file")
-    builtin = CONFIG_DIR / f"{path_or_name}.toml"
-    if not path.suffix and builtin.is_file():
-        return builtin
-    raise ConfigError(
-        f"{path_or_name}: no such file or built-in config "
-        f"(built-in: {', '.join(builtin_config_names())})"
-    )
 
 
 class _Ctx:
@@ -340,18 +314,9 @@ def load_fixed_config(path_or_name: str | Path | FixedConfig, spec: FisSpec) -> 
     if isinstance(path_or_name, FixedConfig):
         config = path_or_name
     else:
-        path = resolve_config_path(path_or_name)
-        label = str(path_or_name) if Path(path_or_name).is_file() else f"builtin:{path_or_name}"
-        try:
-            data = path.read_bytes()
-        except OSError as exc:
-            raise ConfigError(f"{label}: cannot read: {exc.strerror or exc}") from None
-        try:
-            doc = tomllib.loads(data.decode("utf-8"))
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-            raise ConfigError(f"{label}: not valid TOML: {exc}") from None
+        src = load_source(path_or_name, "config")
         config = parse_fixed_config(
-            doc, spec, label=label, sha256=hashlib.sha256(data).hexdigest(), default_name=path.stem
+            src.toml(), spec, label=src.source, sha256=src.sha256, default_name=src.path.stem
         )
     if config.spec_name != spec.name:
         raise ConfigError(

@@ -205,18 +205,11 @@ def hopfield_vector_set(params: VectorParams) -> VectorSet:
         expected_raw=hopfield_expected_raw(spec, inputs),
         spec={
             "name": spec.name,
-            "source": _hopfield_source(params.spec),
+            "source": spec.source,
             "sha256": spec.source_sha256,
         },
         config=None,
     )
-
-
-def _hopfield_source(arg: str) -> str:
-    """``builtin:NAME`` for a built-in Hopfield spec, else the path as given."""
-    from pathlib import Path
-
-    return arg if Path(arg).is_file() else f"builtin:{arg}"
 
 
 def hopfield_expected_raw(spec, inputs_raw: np.ndarray) -> np.ndarray:

@@ -128,12 +128,12 @@ def register(tree) -> None:
 
 def _base_arg(args, spec) -> str:
     from golden.errors import UserError
-    from golden.fixed.config import builtin_config_names
+    from golden.spec_source import builtin_names
 
     if args.base:
         return args.base
     name = f"{spec.name}-q"
-    if name in builtin_config_names():
+    if name in builtin_names("config"):
         return name
     raise UserError(
         f"--base: no built-in config {name!r} for spec {spec.name!r}; give --base CONFIG"
