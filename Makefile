@@ -15,7 +15,7 @@ MEXHAT   ?= 640x360
 CORES    := --spec $(SPEC) $(addprefix --fixed ,$(FIXED)) $(addprefix --hopfield ,$(HOPFIELD)) \
             $(addprefix --mexhat ,$(MEXHAT))
 
-.PHONY: all venv test formal lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive cosim-mexhat clean
+.PHONY: all venv test test-fast formal lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive cosim-mexhat clean
 
 all: test
 
@@ -27,16 +27,25 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-## make test: unit tests, golden-vs-float checks, RTL-vs-golden cosimulation (Verilator)
-test: $(STAMP)
+## make test: make lint, then every test: unit tests, golden-vs-float checks, RTL-vs-golden
+## cosimulation (Verilator), Yosys checks, SymbiYosys proofs
+test: lint
 	$(BIN)/python -m pytest -n 2 --dist loadgroup
+
+## make test-fast: the tests that start no simulator, synthesis or proof tool and are not slow
+## (markers in pyproject.toml; tests/conftest.py fails an unmarked test that starts a tool)
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -n 2 -m "not sim and not slow"
 
 ## make formal: only the SymbiYosys tasks of make test (docs/formal.md)
 formal: $(STAMP)
 	$(BIN)/python -m pytest tests/test_formal.py tests/test_formal_axil.py tests/test_formal_axis.py -n 2 --dist load
 
+## make lint: ruff check + ruff format --check over LINT_PATHS (the whole tree; both pass)
+LINT_PATHS := .
 lint: $(STAMP)
-	$(BIN)/ruff check .
+	$(BIN)/ruff check $(LINT_PATHS)
+	$(BIN)/ruff format --check $(LINT_PATHS)
 
 ## make rtl: SystemVerilog + register map + manifest into build/rtl/
 rtl: $(STAMP)

@@ -90,6 +90,7 @@ def test_stdout_on_a_full_disk(monkeypatch, capsys):
     )
 
 
+@pytest.mark.sim
 def test_failed_rtl_run_keeps_the_earlier_good_run(tmp_path, capsys):
     out = tmp_path / "rtl"
     argv = ["rtl", "--spec", "paper", "--fixed", "paper-q8-wavg", "--no-check", "--out", str(out)]

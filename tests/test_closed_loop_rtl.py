@@ -14,6 +14,8 @@ from sim.closed_loop import ClosedLoopConfig, run_closed_loop
 from sim.closed_loop_controllers import FuzzyFixedController
 from sim.closed_loop_rtl import run_rtl_loop
 
+pytestmark = pytest.mark.sim
+
 SPEC, FIXED = "paper-rate", "paper-q-wavg"
 
 

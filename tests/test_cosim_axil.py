@@ -16,6 +16,8 @@ from golden.spec_loader import load_spec
 from sim.axil_cosim import read_trace, run_axil_cosim, run_hopfield_axil_cosim
 from sim.fuzzy_verify import directed_raw
 
+pytestmark = pytest.mark.sim
+
 ROOT = Path(__file__).resolve().parents[1]
 
 

@@ -17,6 +17,8 @@ from golden.spec_loader import load_spec
 from sim.axis_cosim import run_axis_cosim
 from sim.fuzzy_verify import directed_raw
 
+pytestmark = pytest.mark.sim
+
 ROOT = Path(__file__).resolve().parents[1]
 BENCHES = ["full_rate_trace", "random_pauses_both_sides", "tready_toggling_inside_a_clock"]
 

@@ -30,6 +30,8 @@ from sim.fuzzy_cosim import (
 from sim.fuzzy_vectors import exhaustive_chunks, random_raw
 from sim.fuzzy_verify import directed_raw
 
+pytestmark = pytest.mark.sim
+
 CONFIGS = Path(__file__).resolve().parents[1] / "golden" / "configs"
 
 

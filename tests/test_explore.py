@@ -4,7 +4,11 @@
 Synthesis is replaced by a fake estimator (a fixed formula of the widths); grids are tiny."""
 
 import csv
+import shutil
+import subprocess
+import sys
 import tomllib
+from pathlib import Path
 
 import pytest
 
@@ -493,7 +497,30 @@ def test_resume_reuses_only_rows_of_the_same_setup(tmp_path):
     assert len(calls) == 2  # another RTL generator: measured again
 
 
-def test_setup_hash_covers_the_golden_sources(monkeypatch):
-    before = ex._setup_hash(SPEC, BASE, 5, None, None)
-    monkeypatch.setattr(ex, "_golden_digest", lambda: "other code")
-    assert ex._setup_hash(SPEC, BASE, 5, None, None) != before
+_SETUP_HASH_OF_COPY = """
+import sys
+from golden import explore
+from golden.spec_loader import load_spec
+assert explore.__file__.startswith(sys.argv[1]), explore.__file__
+base, _ = explore.load_base_doc("paper-q")
+print(explore._setup_hash(load_spec("paper"), base, 5, None, None))
+"""
+
+
+def test_setup_hash_covers_the_golden_sources(tmp_path):
+    # a copy of golden/ imported by a fresh interpreter: its own sources are edited for real
+    shutil.copytree(
+        Path(ex.__file__).parent, tmp_path / "golden", ignore=shutil.ignore_patterns("__pycache__")
+    )
+
+    def setup_hash():
+        argv = [sys.executable, "-c", _SETUP_HASH_OF_COPY, str(tmp_path)]
+        return subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, check=True).stdout
+
+    before = setup_hash()
+    assert len(before.strip()) == 16
+    (tmp_path / "golden" / "NOTES.txt").write_text("not Python\n")
+    assert setup_hash() == before  # same code: the rows are reused
+    with (tmp_path / "golden" / "qformat.py").open("a") as fh:
+        fh.write("# one more byte of golden/ code\n")
+    assert setup_hash() != before  # other code: measured again

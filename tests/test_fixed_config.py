@@ -4,6 +4,7 @@
 import copy
 import tomllib
 
+import numpy as np
 import pytest
 import tomli_w
 
@@ -66,17 +67,43 @@ def test_wavg_worst_case_denominator_by_hand(tmp_path):
     )
 
 
+def _centroid_numerator_bound_by_interp() -> int:
+    """Worst-case centroid numerator of ``paper`` + ``paper-q``, derived apart from golden/:
+    every used output set fires fully, so the aggregate at each of the 256 samples of
+    [-1050, 1050] rpm is the union (max) of the 7 sets of paper.toml, here evaluated with
+    ``np.interp`` on their breakpoints (golden/ evaluates them exactly in ``Fraction``),
+    rounded half-up to uQ1.8 (x256); times |y| rounded half-up to sQ11.4 LSBs (x16)."""
+    sets = [  # a, b, c, d (rpm): 0 -> 1 on [a, b], 1 on [b, c], 1 -> 0 on [c, d]
+        (-1050, -1050, -875, -700),
+        (-875, -525, -525, -175),
+        (-350, -175, -175, 0),
+        (-175, 0, 0, 175),
+        (0, 175, 175, 350),
+        (175, 525, 525, 875),
+        (700, 875, 1050, 1050),
+    ]
+    y = np.linspace(-1050, 1050, 256)
+    mu = [np.interp(y, [a, b, c, d], [float(a == b), 1, 1, float(c == d)]) for a, b, c, d in sets]
+    mu_raw = np.floor(np.max(mu, axis=0) * 256 + 0.5).astype(np.int64)
+    y_raw = np.floor(y * 16 + 0.5).astype(np.int64)
+    return int((mu_raw * np.abs(y_raw)).sum())
+
+
 def test_numerator_overflow_refused(tmp_path):
+    # 426885616 < 2^29: 29 magnitude bits + sign = 30, the width paper-q.toml ships
+    bound = _centroid_numerator_bound_by_interp()
+    assert bound == 426885616
+    assert build_constants(SPEC, load_fixed_config("paper-q", SPEC)).numerator_bound[0] == bound
     doc = _base()
-    bound = build_constants(SPEC, load_fixed_config("paper-q", SPEC)).numerator_bound[0]
-    need = bound.bit_length() + 1
-    doc["accumulators"]["numerator_bits"] = need - 1
+    doc["accumulators"]["numerator_bits"] = 29
     _refused(
         tmp_path,
         doc,
-        f"accumulators.numerator_bits: {need - 1} bits cannot hold the "
-        f"worst-case numerator magnitude {bound} for spec 'paper' (needs {need}, signed)",
+        "accumulators.numerator_bits: 29 bits cannot hold the "
+        "worst-case numerator magnitude 426885616 for spec 'paper' (needs 30, signed)",
     )
+    doc["accumulators"]["numerator_bits"] = 30
+    assert load_fixed_config(_write(tmp_path, doc, "ok.toml"), SPEC).numerator_bits == 30
 
 
 def test_centroid_bounds_are_sound():

@@ -7,7 +7,7 @@ import pytest
 
 from sim.formal import FormalTask, run_task
 
-pytestmark = pytest.mark.xdist_group("formal")
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("formal")]
 
 # c counts the clocks with `a` high and saturates at 9 (so c < 10 always). Step 0 is a reset
 # clock (c = 0 in step 1); c can count in steps 1..5, so "c < 5" fails first in step 6, and

@@ -12,7 +12,7 @@ from hw.regmap import fuzzy_register_map
 from sim.formal import run_task
 from sim.formal_axil import regfile_tasks
 
-pytestmark = pytest.mark.xdist_group("formal")
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("formal")]
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,7 @@ from sim.formal import run_task
 from sim.formal_axil import flat_ports, formal_task
 from sim.formal_axis import comb_paths, skid_tasks, stream_checks, stream_top_tasks
 
-pytestmark = pytest.mark.xdist_group("formal")
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("formal")]
 
 
 class DroppingSlice(wiring.Component):

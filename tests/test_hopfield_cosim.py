@@ -14,6 +14,8 @@ from hw.emit import emit_sv
 from hw.hopfield import build_hopfield_core
 from sim import runner
 
+pytestmark = pytest.mark.sim
+
 CASES = [
     ("hopfield-paper", "all"),
     ("hopfield-n8", "all"),

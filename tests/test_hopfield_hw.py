@@ -15,6 +15,8 @@ from golden.hopfield_spec import load_hopfield_spec, parse_hopfield_spec
 from hw.emit import emit_sv, sv_text
 from hw.hopfield import build_hopfield_core, core_layouts
 
+pytestmark = pytest.mark.sim
+
 
 @pytest.fixture(scope="module")
 def paper():

@@ -12,6 +12,8 @@ from hw.axil_regfile import AxiLiteRegisterFile
 from hw.emit import sv_text
 from hw.regmap import Field, Register, RegisterMap
 
+pytestmark = pytest.mark.sim
+
 MAP = RegisterMap(
     core="t",
     prefix="T",

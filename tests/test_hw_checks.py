@@ -9,6 +9,8 @@ from hw_fixtures import write_tiny
 from hw import checks
 from hw.build import build_rtl
 
+pytestmark = pytest.mark.sim
+
 
 @pytest.fixture(scope="module")
 def tiny_rtl(tmp_path_factory):

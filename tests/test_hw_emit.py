@@ -15,6 +15,8 @@ from hw_fixtures import write_tiny
 
 from hw.emit import emit_sv, sv_text
 
+pytestmark = pytest.mark.sim
+
 REPO = Path(__file__).resolve().parents[1]
 
 EMIT_SCRIPT = """

@@ -16,6 +16,8 @@ from amaranth.sim import Simulator
 from hw.emit import sv_text
 from hw.skid import SkidBuffer
 
+pytestmark = pytest.mark.sim
+
 WIDTH = 12
 
 

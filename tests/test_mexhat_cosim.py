@@ -15,7 +15,7 @@ from sim import runner
 from sim.mexhat_cosim import generated_frames, run_mexhat_cosim
 
 WIDTH, HEIGHT = 64, 48
-pytestmark = pytest.mark.xdist_group("cosim-mexhat")
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("cosim-mexhat")]
 
 
 def _frames(count: int) -> np.ndarray:

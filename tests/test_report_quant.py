@@ -192,6 +192,7 @@ def test_cli_report_user_errors(tmp_path, capsys):
     assert not list(tmp_path.iterdir())  # nothing written before validation
 
 
+@pytest.mark.sim
 def test_estimate_cache(tmp_path):
     from hw.estimate import estimate_core, estimate_key
 

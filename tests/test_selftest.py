@@ -190,6 +190,7 @@ def test_register_map_offsets_and_constants(hopfield_set):
     assert rmap.by_name("MAGIC").value == int.from_bytes(b"OFST", "big")
 
 
+@pytest.mark.sim
 def test_emitted_selftest_rtl_is_lint_clean(hopfield_set, tmp_path):
     from hw.checks import pyslang_compile, verilator_lint
     from hw.selftest import selftest_for_set

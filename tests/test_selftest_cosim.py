@@ -23,6 +23,8 @@ from hw.selftest import load_vectors, selftest_register_map, write_selftest_rtl
 from sim import runner
 from sim.axil_cosim import SELFTEST_MAGIC, bus_config, read_trace
 
+pytestmark = pytest.mark.sim
+
 CORRUPT_INDEX, CORRUPT_BIT = 37, 7
 
 

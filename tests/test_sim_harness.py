@@ -10,7 +10,7 @@ from hw.emit import emit_sv
 from sim.harness import Layout, build_stream_harness, run_stream_harness
 from sim.toy_adder import StreamAdder
 
-pytestmark = pytest.mark.xdist_group("cosim-toy")
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("cosim-toy")]
 
 IN = Layout((("a", 8), ("b", 8)))
 OUT = Layout((("s", 9),))

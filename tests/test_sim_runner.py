@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import os
-import time
 
 import pytest
 
@@ -13,7 +12,7 @@ from sim import runner
 from sim.toy_adder import StreamAdder
 from sim.verilator_env import verilator_environ, verilator_root
 
-pytestmark = pytest.mark.xdist_group("cosim-toy")
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("cosim-toy")]
 
 
 def _adder_sv(tmp_path, *, plant_lsb=0):
@@ -39,7 +38,6 @@ def test_adder_passes_and_rebuild_is_cached(tmp_path):
     }
     exe = next(results.results_xml.parents[2].glob("toy_adder"))
     mtime = exe.stat().st_mtime_ns
-    t0 = time.monotonic()
     again = runner.run_cocotb(
         name="toy-adder",
         sources=[sv],
@@ -48,8 +46,7 @@ def test_adder_passes_and_rebuild_is_cached(tmp_path):
         testcase="reset_mid_stream",
     )
     assert [c.name for c in again.cases] == ["reset_mid_stream"]
-    assert exe.stat().st_mtime_ns == mtime  # not rebuilt
-    assert time.monotonic() - t0 < 30
+    assert exe.stat().st_mtime_ns == mtime  # not rebuilt (its time: make bench, bench_runner)
 
 
 def test_a_failing_cocotb_test_fails_the_run(tmp_path):
