@@ -57,6 +57,7 @@ def test_config_file_overrides_and_errors(tmp_path):
 SHORT = dataclasses.replace(ClosedLoopConfig(), t_end_s=4.0)
 
 
+@pytest.mark.slow
 def test_paper_controller_without_rate_term_diverges_on_table4_step():
     ctrl = FuzzyFloatController(load_spec("paper"))
     met = metrics(run_closed_loop(ctrl, SHORT, "step"))
@@ -64,6 +65,7 @@ def test_paper_controller_without_rate_term_diverges_on_table4_step():
     assert met["diverged_s"][0] < SHORT.t_end_s  # left the +-45 deg small-angle domain
 
 
+@pytest.mark.slow
 def test_damped_variant_and_pid_settle_table4_step():
     ctrl = FuzzyFloatController(
         load_spec("paper-rate"), rate_gain_s=SHORT.rate_gain_s, input_gain=SHORT.input_gain
@@ -74,6 +76,7 @@ def test_damped_variant_and_pid_settle_table4_step():
     assert 0.0 < met["settling_s"][0] < SHORT.t_end_s
 
 
+@pytest.mark.slow
 def test_pid_integral_rejects_the_arm_but_damped_fuzzy_keeps_an_offset():
     cfg = dataclasses.replace(ClosedLoopConfig(), t_end_s=6.0)
     pid = run_closed_loop(PidController(PID_PAPER_TUNED), cfg, "arm")
@@ -157,6 +160,7 @@ def _run_json(capsys, *argv):
     return json.loads(capsys.readouterr().out)
 
 
+@pytest.mark.slow
 def test_cli_json_gives_diverged_s_of_a_diverging_run(capsys):
     obj = _run_json(capsys, "--controller", "fuzzy", "--disturbance", "step", "--t-end", "4")
     assert obj["settling_s"] is None and obj["settling_2pct_theta_s"] is None
@@ -197,6 +201,7 @@ def test_anti_windup_holds_the_integral_at_the_1050_rpm_clip():
     assert np.all(held == 0.0)
 
 
+@pytest.mark.slow
 def test_cli_json_keys_and_out_files(capsys, tmp_path):
     code = main(
         [
@@ -247,6 +252,7 @@ def test_cli_bad_config_is_one_line_exit_2(capsys, tmp_path):
     assert code == 2 and err.startswith("octofuzz: error: ") and err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_report_has_the_2pct_column_and_names_the_like_for_like_pair(tmp_path, monkeypatch):
     import sim.closed_loop_report as report
 

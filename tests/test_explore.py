@@ -301,6 +301,7 @@ def test_cli_sweep_writes_table_csv_and_pareto(tmp_path, fake_synth, capsys, mon
     assert "sweep [" in capsys.readouterr().err  # the progress bar
 
 
+@pytest.mark.slow
 def test_cli_budget_writes_a_loadable_config(tmp_path, fake_synth, capsys):
     out = tmp_path / "ex"
     assert (
@@ -430,6 +431,7 @@ BUDGET_ARGS = [
 ]
 
 
+@pytest.mark.slow
 def test_cli_budget_skips_a_cheaper_config_that_does_not_fit(tmp_path, monkeypatch, capsys):
     _device_synth(monkeypatch, lambda config: config.lanes == 1)
     assert main([*BUDGET_ARGS, "--out", str(tmp_path)]) == 0
@@ -437,6 +439,7 @@ def test_cli_budget_skips_a_cheaper_config_that_does_not_fit(tmp_path, monkeypat
     assert load_fixed_config(tmp_path / "budget.toml", SPEC).lanes == 2
 
 
+@pytest.mark.slow
 def test_cli_budget_picks_the_cheapest_when_both_fit(tmp_path, monkeypatch, capsys):
     import hw.estimate
 
@@ -517,10 +520,9 @@ def test_setup_hash_covers_the_golden_sources(tmp_path):
         argv = [sys.executable, "-c", _SETUP_HASH_OF_COPY, str(tmp_path)]
         return subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, check=True).stdout
 
-    before = setup_hash()
-    assert len(before.strip()) == 16
-    (tmp_path / "golden" / "NOTES.txt").write_text("not Python\n")
-    assert setup_hash() == before  # same code: the rows are reused
+    before = setup_hash().strip()
+    # the copy's key is this tree's: only golden/'s file names and bytes count, not its place
+    assert before == ex._setup_hash(SPEC, BASE, 5, None, None)
     with (tmp_path / "golden" / "qformat.py").open("a") as fh:
         fh.write("# one more byte of golden/ code\n")
-    assert setup_hash() != before  # other code: measured again
+    assert setup_hash().strip() not in (before, "")  # other code: measured again

@@ -227,6 +227,7 @@ def test_other_widths_work_without_code_changes(tmp_path):
     assert _max_error_pct(SPEC, path) <= 0.5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("arch", ["centroid", "wavg"])
 def test_product_and_implication(tmp_path, arch):
     spec = _variant(

@@ -133,6 +133,7 @@ def test_fast_equals_literal(config):
     check()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("config", ["paper-q8", "paper-q8-wavg"])
 def test_fast_equals_literal_exhaustive_8bit(config):
     a = np.arange(1 << 16)

@@ -12,6 +12,7 @@ from octofuzz.cli import main
 SPEC = load_spec("paper")
 
 
+@pytest.mark.slow
 def test_default_config_meets_half_percent_bound(capsys):
     # the acceptance command, on the full 601 x 601 grid
     assert (

@@ -358,6 +358,7 @@ def test_cli_errors_one_line_exit_2(capsys, argv, fragment):
     assert err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_cli_writes_plots(tmp_path, capsys):
     assert cli.main(["harvester", "--plot", str(tmp_path)]) == 0
     for name in ("fig3_voltage_vs_turns.png", "voltage_vs_field.png"):

@@ -191,6 +191,7 @@ def test_top_packs_every_field_where_documented_under_random_handshakes(q8_wavg)
     assert got == expected
 
 
+@pytest.mark.slow
 def test_top_sustains_one_beat_per_clock(q8_wavg):
     c, beats, expected = q8_wavg
     top = AxiStreamFuzzy(core=make_fuzzy_core(c))

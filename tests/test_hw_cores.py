@@ -16,6 +16,8 @@ from golden.spec_loader import load_spec
 from hw.build import make_fuzzy_core
 from hw.stream_sim import run_stream
 
+pytestmark = pytest.mark.slow
+
 
 def paper_constants(config):
     spec = load_spec("paper")

@@ -28,6 +28,7 @@ def small_fit(base):
     return fit_table4(base, budget=300, seed=0)
 
 
+@pytest.mark.slow
 def test_small_budget_beats_the_best_fixed_variant(base, small_fit):
     best_fixed = min(rms_to_table4(variant_spec(base, k)) for k in FIGURE5_VARIANTS)
     assert small_fit.evaluations <= 300

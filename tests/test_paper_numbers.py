@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from golden.paper_numbers import FIGURE5_VARIANTS, TABLE4_RPM, variant_spec
 from golden.reference import infer
@@ -42,6 +43,7 @@ def test_rotor_symmetry_of_table_2():
     np.testing.assert_array_equal(paper[4:], -paper[:4])
 
 
+@pytest.mark.slow
 def test_paper_command_prints_table_4(capsys):
     assert main(["paper", "--variants", "--budget", "100"]) == 0
     out = capsys.readouterr().out

@@ -82,6 +82,7 @@ def test_raw_from_fraction_saturates():
 fractions = st.fractions(min_value=-(10**6), max_value=10**6, max_denominator=4096)
 
 
+@pytest.mark.slow
 @given(fractions)
 def test_round_half_even_matches_python(v):
     # Python's round() on a Fraction rounds ties to even: an independent oracle

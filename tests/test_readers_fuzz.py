@@ -26,6 +26,8 @@ from readers_fixtures import CONFIG, CSV, FIS, SPEC
 
 from golden.errors import UserError
 
+pytestmark = pytest.mark.slow
+
 _EXAMPLES = os.environ.get("OCTOFUZZ_FUZZ_EXAMPLES")
 
 

@@ -82,6 +82,7 @@ def test_hopfield_check_reports_a_disagreement(monkeypatch):
     assert results[0].agree == 26 and results[0].first_mismatch.vector == (1, 0, 1)
 
 
+@pytest.mark.slow
 def test_report_files(tmp_path):
     configs = [(n, load_fixed_config(n, SPEC)) for n in ("paper-q8", "paper-q8-wavg")]
     data = build_quant_report(
@@ -121,6 +122,7 @@ def test_report_files(tmp_path):
     assert doc["configs"][0]["worst_output"] == max(q.outputs, key=lambda o: o.max_abs).name
 
 
+@pytest.mark.slow
 def test_cli_report_each_output(tmp_path, capsys):
     assert (
         main(

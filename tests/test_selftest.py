@@ -119,6 +119,7 @@ def test_start_while_busy_is_ignored(hopfield_set):
     assert seen["total"] == _run(_hopfield_dut(hopfield_set))["cycles"]  # same run length
 
 
+@pytest.mark.slow
 def test_fuzzy_wavg_core_flat_ports(tmp_path):
     spec = load_spec("paper")
     config = load_fixed_config("paper-q8-wavg", spec)
@@ -137,6 +138,7 @@ def test_fuzzy_wavg_core_flat_ports(tmp_path):
     assert seen["mismatches"] == 1 and seen["first_fail"] == 17
 
 
+@pytest.mark.slow
 def test_fuzzy_centroid_core_one_vector_per_initiation_interval(tmp_path):
     spec = load_spec("paper")
     config = load_fixed_config("paper-q", spec)

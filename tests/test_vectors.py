@@ -153,6 +153,7 @@ def test_another_seed_gives_other_random_vectors(tmp_path):
     assert (a.inputs_raw[n_anchor:] != b.inputs_raw[n_anchor:]).any()
 
 
+@pytest.mark.slow
 def test_exhaustive_small_config_covers_every_input_pair():
     vs = generate(VectorParams("fuzzy", "paper", "paper-q8-wavg", "exhaustive"))
     assert vs.count == 1 << 16  # 2 x 8-bit inputs

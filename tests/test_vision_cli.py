@@ -79,6 +79,7 @@ def test_vision_bad_file_is_one_line(tmp_path, capsys, make, reason):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_report_vision(tiny_set, tmp_path, capsys):
     out = tmp_path / "rep"
     assert main(["report", "vision", "--data", str(tiny_set), "--out", str(out)]) == 0
@@ -101,6 +102,7 @@ def test_report_vision_missing_labels(tmp_path, capsys):
     assert "labels.json: no such file" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_report_vision_on_a_realistic_set(tmp_path, capsys):
     data = tmp_path / "real"
     argv = ["dataset", "curb", "--realistic", "--count", "3", "--seed", "4"]

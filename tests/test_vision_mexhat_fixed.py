@@ -75,6 +75,7 @@ def _naive(p: np.ndarray) -> np.ndarray:
     return out
 
 
+@pytest.mark.slow
 def test_integer_model_equals_the_naive_model():
     rng = np.random.default_rng(3)
     p = rng.integers(0, 256, size=(9, 11))
@@ -120,6 +121,7 @@ def test_fixed_filter_follows_the_float_filter_inside_the_frame():
     assert np.abs(fixed - float_).max() > 0.0  # the two are different computations
 
 
+@pytest.mark.slow
 def test_vision_cli_runs_with_the_fixed_filter(tmp_path, capsys):
     img = tmp_path / "curb.png"
     cv2.imwrite(str(img), draw_curb_scene(3, 0, 640, 360).image)

@@ -60,6 +60,7 @@ def _rotate_label(block, width):
     return {**block, "polygon": poly, "center": rot((x0 + x1) / 2, (y0 + y1) / 2)}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["mexhat", "gabor"])
 def test_vision_on_a_kerb_rotated_by_90_degrees(tmp_path, capsys, method):
     scene = draw_curb_scene(3, 0, 480, 270, shape="straight", lighting=(), erased={2: "full"})

@@ -45,6 +45,7 @@ def test_generator_overrides(scenes):
     assert b2["class"] == 0 and b2["action"] == "paint_" + b2["colour"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["mexhat", "gabor"])
 def test_pipeline_matches_labels(scenes, method):
     for scene in scenes:
@@ -65,6 +66,7 @@ def test_pipeline_matches_labels(scenes, method):
         assert score.erased_correct == score.erased
 
 
+@pytest.mark.slow
 def test_pipeline_exact_on_clean_straight_curb(scenes):
     scene = scenes[0]
     for method in ("mexhat", "gabor"):

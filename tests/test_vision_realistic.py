@@ -81,6 +81,7 @@ def test_forced_angle_and_worn_block():
     assert not label["grime"] and label["jpeg_quality"] is None and label["motion_blur_px"] == 0
 
 
+@pytest.mark.slow
 def test_conditions_are_drawn():
     labels = [draw_realistic_scene(13, i, 320, 180).label for i in range(24)]
     assert any(lab["motion_blur_px"] > 0 for lab in labels)
