@@ -16,6 +16,8 @@ from hw.emit import emit_sv, sv_text
 from hw.hopfield import build_hopfield_core, core_layouts
 from hw.plans import HopfieldPlan
 
+pytestmark = pytest.mark.sim
+
 
 @pytest.fixture(scope="module")
 def paper():

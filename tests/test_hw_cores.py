@@ -18,6 +18,8 @@ from hw.fuzzy_common import stream_signature
 from hw.plans import plan_for
 from hw.stream_sim import run_stream
 
+pytestmark = pytest.mark.slow
+
 
 def paper_constants(config):
     spec = load_spec("paper")

@@ -11,7 +11,7 @@ from hw.emit import emit_sv
 from sim.harness import build_stream_harness, run_stream_harness
 from sim.toy_adder import StreamAdder
 
-pytestmark = pytest.mark.xdist_group("cosim-toy")
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("cosim-toy")]
 
 IN = WordLayout((Field("a", 8), Field("b", 8)))
 OUT = WordLayout((Field("s", 9),))

@@ -3,15 +3,13 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 
 from hw.emit import emit_sv
 from sim import runner
 from sim.toy_adder import StreamAdder
 
-pytestmark = pytest.mark.xdist_group("cosim-toy")
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("cosim-toy")]
 
 
 def _adder_sv(tmp_path, *, plant_lsb=0):
@@ -29,7 +27,6 @@ def test_adder_passes_and_rebuild_is_cached(tmp_path):
     }
     exe = next(results.results_xml.parents[2].glob("toy_adder"))
     mtime = exe.stat().st_mtime_ns
-    t0 = time.monotonic()
     again = runner.run_cocotb(
         name="toy-adder",
         sources=[sv],
@@ -38,8 +35,7 @@ def test_adder_passes_and_rebuild_is_cached(tmp_path):
         testcase="reset_mid_stream",
     )
     assert [c.name for c in again.cases] == ["reset_mid_stream"]
-    assert exe.stat().st_mtime_ns == mtime  # not rebuilt
-    assert time.monotonic() - t0 < 30
+    assert exe.stat().st_mtime_ns == mtime  # not rebuilt (its time: make bench, bench_runner)
 
 
 def test_a_failing_cocotb_test_fails_the_run(tmp_path):
