@@ -39,9 +39,9 @@ from dataclasses import dataclass
 
 from amaranth.hdl import Cat, ClockDomain, Const, Module, ResetInserter, Value
 from amaranth.lib import data, wiring
-from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.wiring import In, Out
 
+from hw.sideband_fifo import SidebandFIFO
 from hw.skid import SkidBuffer
 
 __all__ = ["StreamField", "StreamPacking", "stream_packing", "AxiStreamFuzzy", "render_axis_top"]
@@ -157,9 +157,13 @@ class AxiStreamFuzzy(wiring.Component):
         self.latency = core.latency + 2
         self.ii = core.ii
         #: inferences in flight inside the core at full rate, + 1 for the clock in which one
-        #: enters as another leaves (SyncFIFO is not writable when full), + 1 spare
+        #: enters as another leaves (the FIFO is not writable when full), + 1 spare
         self.tlast_depth = math.ceil(core.latency / core.ii) + 2
         p = self.packing
+        # built here, not in elaborate, so that the formal harness can name their registers
+        self.in_skid = SkidBuffer(shape=data.StructLayout({"tdata": p.in_width, "tlast": 1}))
+        self.out_skid = SkidBuffer(shape=data.StructLayout({"tdata": p.out_width, "tlast": 1}))
+        self.tlast_fifo = SidebandFIFO(width=1, depth=self.tlast_depth)
         super().__init__(
             {
                 "aclk": In(1),
@@ -183,11 +187,9 @@ class AxiStreamFuzzy(wiring.Component):
         m.submodules.stream = ResetInserter({"sync": ~self.aresetn})(inner)
         core, c, p = self.core, self.core.constants, self.packing
         inner.submodules.core = core
-        beat_in = data.StructLayout({"tdata": p.in_width, "tlast": 1})
-        beat_out = data.StructLayout({"tdata": p.out_width, "tlast": 1})
-        inner.submodules.in_skid = in_skid = SkidBuffer(shape=beat_in)
-        inner.submodules.out_skid = out_skid = SkidBuffer(shape=beat_out)
-        inner.submodules.tlast_fifo = tlast = SyncFIFO(width=1, depth=self.tlast_depth)
+        inner.submodules.in_skid = in_skid = self.in_skid
+        inner.submodules.out_skid = out_skid = self.out_skid
+        inner.submodules.tlast_fifo = tlast = self.tlast_fifo
 
         # ---- s_axis -> skid -> core (the core takes a beat only while its tlast has room)
         m.d.comb += [

@@ -30,7 +30,8 @@ class SkidBuffer(wiring.Component):
     """Fully registered skid buffer for payloads of shape ``shape`` (a shape or a layout).
 
     Ports: ``i`` (``In(stream.Signature(shape))``), ``o`` (``Out(stream.Signature(shape))``);
-    clocked in ``sync``. See the module docstring for the timing.
+    clocked in ``sync``. See the module docstring for the timing. :attr:`skid_valid` and
+    :attr:`skid_payload` (the skid register) are for formal harnesses.
     """
 
     def __init__(self, *, shape):
@@ -42,12 +43,13 @@ class SkidBuffer(wiring.Component):
                 "o": Out(stream.Signature(self.shape)),
             }
         )
+        self.skid_payload = Signal(self.shape, name="skid_payload", reset_less=True)
+        self.skid_valid = Signal(name="skid_valid")
 
     def elaborate(self, platform):
         m = Module()
         out = Signal(self.shape, name="out_payload", reset_less=True)
-        skid = Signal(self.shape, name="skid_payload", reset_less=True)
-        skid_valid = Signal()
+        skid, skid_valid = self.skid_payload, self.skid_valid
         accept = Signal()
         out_free = Signal()  # the output register may load this clock
         m.d.comb += [

@@ -25,7 +25,7 @@ from collections.abc import Callable
 from importlib import resources
 
 from amaranth.back import rtlil
-from amaranth.hdl import Cat, Const, Instance, Module, Signal
+from amaranth.hdl import Cat, Const, Instance, Module, Signal, Value
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -72,14 +72,19 @@ class CoreStub(wiring.Component):
 
 class FormalDut(wiring.Component):
     """``make_bus(stub)`` with the stub's ports brought out as ``f_core_<port>`` (the
-    stub's outputs become inputs here, its inputs outputs)."""
+    stub's outputs become inputs here, its inputs outputs), and each value of
+    ``probes(bus)`` (``{name: value}``: registers inside the bus top, for white-box
+    invariants) as an output ``f_probe_<name>``."""
 
-    def __init__(self, *, stub: CoreStub, make_bus: Callable):
+    def __init__(self, *, stub: CoreStub, make_bus: Callable, probes: Callable | None = None):
         self.stub = stub
         self.bus = make_bus(stub)
+        self._probes = {} if probes is None else dict(probes(self.bus))
         members = dict(self.bus.signature.members)
         for name, member in stub.signature.members.items():
             members[f"f_core_{name}"] = (In if member.flow == Out else Out)(member.shape)
+        for name, value in self._probes.items():
+            members[f"f_probe_{name}"] = Out(len(Value.cast(value)))
         super().__init__(wiring.Signature(members))
 
     def elaborate(self, platform):
@@ -91,6 +96,8 @@ class FormalDut(wiring.Component):
         for name, member in self.stub.signature.members.items():
             outer, inner = getattr(self, f"f_core_{name}"), getattr(self.stub, name)
             m.d.comb += inner.eq(outer) if member.flow == Out else outer.eq(inner)
+        for name, value in self._probes.items():
+            m.d.comb += getattr(self, f"f_probe_{name}").eq(value)
         return m
 
 

@@ -1,16 +1,20 @@
 # SPDX-License-Identifier: MIT
 """AXI4-Stream handshake properties (sim.formal_axis): the skid buffer and the AXI4-Stream
 top of a wavg core (core cut away) keep the handshake rules and lose, repeat or
-reorder nothing; a buffer that drops a beat fails; no combinational path from the consumer's
+reorder nothing (the top by k-induction); a buffer that drops a beat fails, and so does a
+tlast FIFO that loses an entry; no combinational path from the consumer's
 ready to the producer's ready, in the shipped tops with their real cores."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import pytest
 from amaranth.hdl import Module, Signal
 from amaranth.lib import stream, wiring
 from amaranth.lib.wiring import In, Out
 
+from hw.sideband_fifo import SidebandFIFO
 from sim.formal import run_task
 from sim.formal_axil import flat_ports, formal_task
 from sim.formal_axis import comb_paths, skid_tasks, stream_checks, stream_top_tasks
@@ -99,7 +103,30 @@ def tiny_wavg_constants(tmp_path_factory):
 @pytest.mark.parametrize("kind", ["stream_in", "stream_out", "stream_tlast"])
 def test_stream_top_keeps_the_rules_and_every_beat(tiny_wavg_constants, kind, tmp_path):
     result = _run(stream_top_tasks(tiny_wavg_constants)[kind], tmp_path)
-    assert (result.mode, result.status) == ("bmc", "PASS"), result.summary()
+    assert (result.mode, result.status) == ("prove", "PASS"), result.summary()
+
+
+class LandsTooHigh(SidebandFIFO):
+    """A side-band FIFO whose write lands at ``level`` even in a clock that also reads (one
+    slot above the entry that the read shifts down): the tlast of one beat is lost."""
+
+    def _landing(self, read):
+        return self.level
+
+
+def test_a_tlast_fifo_that_loses_an_entry_fails(tiny_wavg_constants, tmp_path, monkeypatch):
+    import hw.axis
+
+    monkeypatch.setattr(hw.axis, "SidebandFIFO", LandsTooHigh)
+    task = stream_top_tasks(tiny_wavg_constants)["stream_tlast"]
+    # BMC: the base case of the proof (4 clocks) is too short to reach the defect
+    result = _run(dataclasses.replace(task, mode="bmc", depth=10), tmp_path)
+    assert result.status == "FAIL", result.summary()
+    assert result.failed_names() & {
+        "a_output_in_order_unchanged",
+        "a_chain_holds_tracked_beat",
+        "a_chain_holds_fill",
+    }, result.summary()
 
 
 def test_stream_top_covers(tiny_wavg_constants, tmp_path):

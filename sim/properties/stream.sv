@@ -10,6 +10,10 @@
 // an arbitrary index N (free, fixed for the run) is recorded at the input, and the output's
 // beat N must equal it; at most MAX_FILL beats are inside, no output beat without an input.
 //
+// stream_chain_invariant, skid_invariant, count_equal: white-box invariants of a block built
+// from register stages (skid buffers, shift-register FIFOs), which make stream_fifo_order
+// inductive: how many beats each stage holds, and where the tracked beat is.
+//
 // stream_core_stub: the assumptions that make free top-level inputs behave like a legal
 // stream core: a result only while an input is in flight (accepted and not yet answered),
 // at most MAX_INFLIGHT inputs in flight, (with IDLE_READY) ready while idle; the results'
@@ -68,9 +72,9 @@ module stream_core_stub #(
     input wire i_s_valid,
     input wire i_s_ready,
     input wire i_m_valid,
-    input wire i_m_ready
+    input wire i_m_ready,
+    output reg [3:0] inflight
 );
-    reg [3:0] inflight;
     initial inflight = 0;
     always @(posedge i_clk)
         if (!i_aresetn) inflight <= 0;
@@ -79,6 +83,8 @@ module stream_core_stub #(
         m_result_only_in_flight: assume(!i_m_valid || inflight != 0);
         m_inflight_bounded: assume(inflight < MAX_INFLIGHT || !i_s_ready);
         if (IDLE_READY && i_aresetn && inflight == 0) m_ready_when_idle: assume(i_s_ready);
+        // what the assumptions imply (states the induction may start from)
+        a_inflight_bounded: assert(inflight <= MAX_INFLIGHT);
     end
 endmodule
 
@@ -93,7 +99,13 @@ module stream_fifo_order #(
     input wire [WIDTH-1:0] i_in_payload,
     input wire             i_out_valid,
     input wire             i_out_ready,
-    input wire [WIDTH-1:0] i_out_payload
+    input wire [WIDTH-1:0] i_out_payload,
+    // for stream_chain_invariant: beats inside, index of the tracked beat from the output
+    // (>= o_fill: not inside), whether and what was recorded
+    output wire [3:0]       o_fill,
+    output wire [3:0]       o_pos,
+    output wire             o_have,
+    output wire [WIDTH-1:0] o_payload
 );
     reg [3:0] in_count, out_count;
     wire take_in = i_in_valid && i_in_ready && i_aresetn;
@@ -125,9 +137,68 @@ module stream_fifo_order #(
         if (i_out_valid && out_count == f_index)
             a_output_in_order_unchanged: assert(f_have && i_out_payload == f_payload);
     end
+    assign o_fill = fill;
+    assign o_pos = f_index - out_count;
+    assign o_have = f_have;
+    assign o_payload = f_payload;
     always @(*) if (i_aresetn) begin
         c_full: cover(fill == MAX_FILL);
         c_through: cover(take_out && out_count == 3);
     end
+endmodule
+// N register slots in stream order, slot 0 nearest the output; i_slot_valid[k] says slot k
+// holds a beat. The beats inside (o_fill of stream_fifo_order) are the valid slots, and the
+// tracked beat (index o_pos from the output) sits in the o_pos-th valid slot, unchanged.
+module stream_chain_invariant #(
+    parameter integer N = 2,
+    parameter integer WIDTH = 1
+) (
+    input wire [N-1:0]       i_slot_valid,
+    input wire [N*WIDTH-1:0] i_slot_payload,
+    input wire [3:0]         i_fill,
+    input wire [3:0]         i_pos,
+    input wire               i_have,
+    input wire [WIDTH-1:0]   i_payload
+);
+    integer k;
+    reg [3:0] count;
+    reg tracked_ok;
+    always @(*) begin
+        count = 0;
+        tracked_ok = 1'b1;
+        for (k = 0; k < N; k = k + 1)
+            if (i_slot_valid[k]) begin
+                if (count == i_pos)
+                    tracked_ok = tracked_ok && i_have
+                        && i_slot_payload[k*WIDTH +: WIDTH] == i_payload;
+                count = count + 1;
+            end
+    end
+    always @(*) begin
+        a_chain_holds_fill: assert(count == i_fill);
+        a_chain_holds_tracked_beat: assert(tracked_ok);
+    end
+endmodule
+
+// a skid buffer (hw/skid.py): a beat in the skid register implies one in the output register,
+// and the input is not ready while the skid register is full
+module skid_invariant (
+    input wire i_in_ready,
+    input wire i_out_valid,
+    input wire i_skid_valid
+);
+    always @(*) if (i_skid_valid) begin
+        a_skid_behind_output: assert(i_out_valid);
+        a_skid_full_not_ready: assert(!i_in_ready);
+    end
+endmodule
+
+module count_equal #(
+    parameter integer WIDTH = 4
+) (
+    input wire [WIDTH-1:0] i_a,
+    input wire [WIDTH-1:0] i_b
+);
+    always @(*) a_count_equal: assert(i_a == i_b);
 endmodule
 `default_nettype wire
