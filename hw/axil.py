@@ -9,9 +9,12 @@ the flat ``s_axi_*`` slave channels (32-bit data, 12-bit byte address) and ``irq
 protocol, the word-address decode, the reset behaviour and the access types are those of the
 register file; this module only connects the core to the register file's field ports:
 
-- ``IN_*`` (rw) drive the core's input words;
-- an accepted START (CTRL.START pulse while not BUSY) offers one input to the core and clears
-  DONE; BUSY is high from then until the result is captured;
+- ``IN_*`` (rw) are latched in the clock an accepted START (CTRL.START pulse while not
+  BUSY) is acted on, and the latch drives the core's input words: software may write the
+  next input into ``IN_*`` while BUSY (it reads back what it wrote) without touching the
+  running inference, as a driver that prepares the next vector during this one expects;
+- an accepted START offers one input to the core and clears DONE; BUSY is high from then
+  until the result is captured;
 - the clock edge of the core's output handshake (its ready is held high) captures the
   outputs into ``OUT_*`` (sign- or zero-extended) and the flags, and sets the STATUS.DONE
   event in the same edge (a software clear in that clock loses: DONE is never lost);
@@ -76,13 +79,16 @@ class AxiLiteStreamTop(wiring.Component):
         ro fields that capture a core output at the output handshake (a signed core signal
         is sign-extended to the field width).
     plant : frozenset[str]
-        Test hook handed to the register file (:data:`hw.axil_regfile.PLANTS`).
+        Test hook: the register file's defects (:data:`hw.axil_regfile.PLANTS`) and
+        ``"unlatched_inputs"`` (IN_* drive the core directly, as before the latch).
     """
 
     def __init__(self, *, core, regmap: RegisterMap, handshake, inputs, results, plant=frozenset()):
         self.core = core
         self.regmap = regmap
-        self.regfile = AxiLiteRegisterFile(regmap=regmap, plant=plant)
+        plant = frozenset(plant)
+        self._unlatched = "unlatched_inputs" in plant
+        self.regfile = AxiLiteRegisterFile(regmap=regmap, plant=plant - {"unlatched_inputs"})
         self._handshake = handshake
         self._inputs = list(inputs)
         self._results = list(results)
@@ -102,9 +108,6 @@ class AxiLiteStreamTop(wiring.Component):
         m.submodules.regs = regs
         forward_bus(m, self, regs)
         m.submodules.core = ResetInserter({"sync": ~self.aresetn})(core)
-        for reg_name, signal in self._inputs:
-            m.d.comb += signal.eq(self._port(reg_name))
-
         glue = Module()  # reset by aresetn like the core
         pending = Signal()
         busy = Signal()
@@ -124,6 +127,12 @@ class AxiLiteStreamTop(wiring.Component):
             self._port("STATUS", "DONE", "_set").eq(result),
             self._port("STATUS", "DONE", "_clr").eq(start),
         ]
+        for reg_name, signal in self._inputs:
+            word = self._port(reg_name)
+            latched = Signal(len(word), name=f"latched_{reg_name.lower()}", reset_less=True)
+            with glue.If(start):
+                glue.d.sync += latched.eq(word)
+            glue.d.comb += signal.eq(word if self._unlatched else latched)
         with glue.If(start):
             glue.d.sync += [pending.eq(1), busy.eq(1)]
         with glue.If(in_valid & in_ready):

@@ -42,6 +42,7 @@ __all__ = [
     "property_sources",
     "regfile_tasks",
     "top_tasks",
+    "TOP_MODEL_DEPTH",
 ]
 
 _PROPERTY_FILES = ("axil_slave.sv", "axil_regs.sv", "stream.sv")
@@ -351,7 +352,7 @@ def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result
         if _const_check(m, reg, where, rd):
             continue
         rw = sum(f.mask for f in reg.fields if f.access == "rw")
-        if rw and reg.signal is None:  # IN_* words feed the core: checked by core_in
+        if rw and reg.signal is None:  # IN_* (signal s_*): axil_input_latch below
             zero = sum(f.mask for f in reg.fields if f.access == "w1s")
             zero |= 0xFFFF_FFFF & ~sum(f.mask for f in reg.fields)
             m.submodules[f"rw_{tag}"] = Instance(
@@ -403,7 +404,39 @@ def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result
     _responses(m, p, w, rmap)
 
 
+def _latch_model(m: Module, p: dict, w: dict, rmap: RegisterMap, result) -> None:
+    """Each IN_* word reaches the core as it was when the START of the inference was written."""
+    ab = rmap.addr_bits
+    wr, _rd = _write_read_ports(p, w)
+    ctrl = rmap.by_name("CTRL")
+    for reg in rmap.registers:
+        if reg.signal is None or not reg.signal.startswith("s_"):
+            continue
+        tag = reg.name.lower()
+        where = {"p_AW": ab, "p_ADDR": _addr(reg.offset, ab)}
+        rw = sum(f.mask for f in reg.fields if f.access == "rw")
+        core_in = p[f"f_core_{reg.signal}"]
+        m.submodules[f"latch_{tag}"] = Instance(
+            "axil_input_latch",
+            **where,
+            p_WIDTH=len(core_in),
+            p_MASK=Const(rw, 32),
+            p_CTRL_ADDR=_addr(ctrl.offset, ab),
+            p_START_BIT=next(f.lsb for f in ctrl.fields if f.name == "START"),
+            **_clocked(p),
+            **wr,
+            i_i_result=result,
+            i_i_core_valid=p["f_core_s_valid"],
+            i_i_core_in=core_in,
+            i_i_past_ok=w["past_ok"],
+        )
+
+
 # ---- tasks ---------------------------------------------------------------------------------
+
+#: BMC depth of the bus top's register and latch models: at depth 20 their BMC did not end in
+#: 10 minutes here (each step about 3x the one before from step 12 on; docs/formal.md)
+TOP_MODEL_DEPTH = 12
 
 
 def formal_task(
@@ -470,9 +503,11 @@ def top_tasks(
 ) -> dict[str, FormalTask]:
     """Tasks of the bus top ``make_bus(core)`` of a fuzzy core of ``constants``, with the
     core cut away (:class:`CoreStub`, ready while idle): ``protocol`` (slave rules and the
-    stream rules towards the core) and ``regs`` (bus-level register model, DONE and irq end
-    to end from the core's result), both BMC to depth 20: models that see the top only
-    through its ports do not close by induction (the glue's state is not visible)."""
+    stream rules towards the core; BMC to depth 20), ``regs`` (bus-level register model,
+    DONE and irq end to end from the core's result) and ``latch`` (the core computes on the
+    IN_* words as they were at START, whatever is written to them while BUSY), both BMC to
+    :data:`TOP_MODEL_DEPTH`: models that see the top only through its ports do not close by
+    induction (the glue's state is not visible)."""
     ab = rmap.addr_bits
 
     def dut():
@@ -488,7 +523,14 @@ def top_tasks(
         w = _watch(m, p, addr_bits=ab, result=result)
         _top_model(m, p, w, rmap, constants, result)
 
+    def latch(m, p):
+        _protocol(m, p, addr_bits=ab)
+        result = _core_side(m, p, constants, check_input=False)
+        w = _watch(m, p, addr_bits=ab, result=result)
+        _latch_model(m, p, w, rmap, result)
+
     return {
         "protocol": formal_task(f"{prefix}_protocol", "bmc", 20, dut(), protocol),
-        "regs": formal_task(f"{prefix}_regs", "bmc", 20, dut(), regs),
+        "regs": formal_task(f"{prefix}_regs", "bmc", TOP_MODEL_DEPTH, dut(), regs),
+        "latch": formal_task(f"{prefix}_latch", "bmc", TOP_MODEL_DEPTH, dut(), latch),
     }

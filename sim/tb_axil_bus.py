@@ -3,7 +3,8 @@
 
 Shared by every AXI4-Lite top (both fuzzy architectures, the Hopfield core, the self-test):
 narrow and unaligned reads, byte and halfword writes at unaligned addresses, back-to-back
-writes and reads, reset in the middle of a write and of a read, unmapped words, and the
+writes and reads, reset in the middle of a write and of a read, unmapped words, input words
+written while BUSY (the running inference keeps the ones latched at START), and the
 interrupt (masked, raised, cleared) around one run whose START-to-DONE clocks it measures.
 
 Told everything through ``OCTOFUZZ_BUS_CONFIG`` (JSON, written by
@@ -227,6 +228,34 @@ async def every_run_by_polling(dut):
             raise AssertionError(f"run {run}: DONE never set")
         assert not word & _CFG["busy"], f"run {run}: BUSY with DONE"
         await _check_run_outputs(axil, run)
+
+
+@cocotb.test(skip=len(_CFG["runs"]) < 2 or not all(run["writes"] for run in _CFG["runs"][:2]))
+async def inputs_written_while_busy_wait_for_the_next_start(dut):
+    """START run 0, and queue run 1's input writes right behind it (back to back, so the first
+    lands before the core has even taken its input): run 0's result is what it must be, as
+    the input words were latched at START; a second START then computes run 1. (Skipped
+    for a top without input words: the self-test.)"""
+    axil = await _setup(dut)
+    ctrl, status = _CFG["ctrl"], _CFG["status"]
+    await _write_run_inputs(axil, 0)
+    writes = [axil.write_dword(ctrl, _CFG["start"] | _CFG["irq_en"])]
+    writes += [axil.write_dword(o, v) for o, v in _CFG["runs"][1]["writes"]]
+    await Combine(*[cocotb.start_soon(w) for w in writes])
+    assert int(dut.irq.value) == 0, "the inference ended before the input writes: not mid-run"
+    for _ in range(20_000):
+        if await axil.read_dword(status) & _CFG["done"]:
+            break
+    else:
+        raise AssertionError("DONE never set")
+    await _check_run_outputs(axil, 0)
+    await axil.write_dword(ctrl, _CFG["start"])
+    for _ in range(20_000):
+        if await axil.read_dword(status) & _CFG["done"]:
+            break
+    else:
+        raise AssertionError("DONE never set (second START)")
+    await _check_run_outputs(axil, 1)
 
 
 @cocotb.test()

@@ -32,6 +32,7 @@ BUS_CASES = {
     "back_to_back_transactions",
     "reset_in_the_middle_of_transactions",
     "every_run_by_polling",
+    "inputs_written_while_busy_wait_for_the_next_start",
     "interrupt_masked_raised_and_cleared",
 }
 

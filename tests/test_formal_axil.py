@@ -107,7 +107,25 @@ def test_fuzzy_bus_top_keeps_the_bus_and_stream_rules(paper_wavg, tmp_path):
     assert (result.mode, result.status) == ("bmc", "PASS"), result.summary()
 
 
-def test_fuzzy_bus_top_register_model(paper_wavg, tmp_path):
+@pytest.mark.parametrize("kind", ["regs", "latch"])
+def test_fuzzy_bus_top_register_model(paper_wavg, kind, tmp_path):
     c, rmap = paper_wavg
-    result = _run(_top_tasks(c, rmap)["regs"], tmp_path)
+    result = _run(_top_tasks(c, rmap)[kind], tmp_path)
     assert result.status == "PASS", result.summary()
+
+
+def test_fuzzy_bus_top_without_the_input_latch_fails(paper_wavg, tmp_path):
+    """IN_* driving the core directly (before the latch): an IN_* write between START and the
+    core taking the input changes what the core computes on."""
+    from hw.axil import AxiLiteFuzzy
+    from sim.formal_axil import top_tasks
+
+    c, rmap = paper_wavg
+    plant = frozenset({"unlatched_inputs"})
+
+    def make_bus(stub):
+        return AxiLiteFuzzy(core=stub, regmap=rmap, plant=plant)
+
+    result = _run(top_tasks(c, rmap, make_bus=make_bus, latency=5)["latch"], tmp_path)
+    assert result.status == "FAIL", result.summary()
+    assert "a_core_input_latched_at_start" in result.failed_names(), result.summary()

@@ -441,4 +441,49 @@ module axil_reserved_zero #(
     always @(*) if (i_past_ok && i_rd_show && i_rd_addr[AW-1:2] == ADDR[AW-1:2])
         a_reserved_bits_read_zero: assert((i_rdata & MASK) == 0);
 endmodule
+// An IN_* word (rw bits MASK, WSTRB honoured) that feeds the core: the core's input, whenever
+// offered (i_core_valid), is the word as it was when the START that began this inference
+// was written, whatever was written to the word since. A START write is acted on unless an
+// inference runs (from an acted-on START write to the core's result; hw/axil.py ignores a
+// START written while BUSY or in the clock BUSY rises).
+module axil_input_latch #(
+    parameter integer AW = 12,
+    parameter [AW-1:0] ADDR = 0,
+    parameter integer WIDTH = 8,
+    parameter [31:0] MASK = 32'hFFFF_FFFF,
+    parameter [AW-1:0] CTRL_ADDR = 0,
+    parameter integer START_BIT = 0
+) (
+    input wire             i_clk,
+    input wire             i_aresetn,
+    input wire             i_wr_issue,
+    input wire [AW-1:0]    i_wr_addr,
+    input wire [31:0]      i_wr_data,
+    input wire [3:0]       i_wr_strb,
+    input wire             i_result,
+    input wire             i_core_valid,
+    input wire [WIDTH-1:0] i_core_in,
+    input wire             i_past_ok
+);
+    wire [31:0] bytes = {{8{i_wr_strb[3]}}, {8{i_wr_strb[2]}}, {8{i_wr_strb[1]}}, {8{i_wr_strb[0]}}};
+    wire to_word = i_wr_issue && i_wr_addr[AW-1:2] == ADDR[AW-1:2];
+    wire start = i_wr_issue && i_wr_addr[AW-1:2] == CTRL_ADDR[AW-1:2]
+                 && i_wr_strb[START_BIT / 8] && i_wr_data[START_BIT];
+    reg [31:0] shadow, snap;
+    reg running;
+    initial {shadow, running} = 33'h0;
+    always @(posedge i_clk)
+        if (!i_aresetn) {shadow, running} <= 33'h0;
+        else begin
+            if (to_word) shadow <= ((shadow & ~bytes) | (i_wr_data & bytes)) & MASK;
+            if (start && !running) begin
+                running <= 1'b1;
+                snap <= shadow;
+            end else if (i_result) running <= 1'b0;
+        end
+    always @(*) if (i_past_ok && i_core_valid)
+        a_core_input_latched_at_start: assert(i_core_in == snap[WIDTH-1:0]);
+    always @(*) if (i_past_ok) c_written_while_running: cover(to_word && running);
+endmodule
+
 `default_nettype wire
