@@ -8,9 +8,10 @@ AXI4-Stream block ``octofuzz_<config>_axis_core.sv`` and top ``octofuzz_<config>
 per Hopfield spec its core, its bus module and top (same names); per
 ``--mexhat WIDTHxHEIGHT`` the Mexican-hat video core ``octofuzz_mexhat_<W>x<H>.sv`` and its
 AXI4-Stream video top ``octofuzz_mexhat_<W>x<H>_axis.sv``; then
-``octofuzz_regs.h``, ``regmap.md``, a Verilator waiver file ``<module>.vlt`` beside each
-Amaranth-emitted ``.sv`` and ``manifest.json``. Every input is loaded and validated before
-the first file is written; each file is written atomically.
+``octofuzz_regs.h``, ``regmap.md``, one SystemRDL ``<core>.rdl`` per register map
+(:mod:`hw.systemrdl`), a Verilator waiver file ``<module>.vlt`` beside each Amaranth-emitted
+``.sv`` and ``manifest.json``. Every input is loaded and validated before the first file is
+written; each file is written atomically.
 """
 
 from __future__ import annotations
@@ -149,6 +150,7 @@ def build_rtl(
     from hw.axis import AxiStreamFuzzy, render_axis_top
     from hw.emit import emit_sv, write_manifest
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
+    from hw.systemrdl import render_systemrdl
 
     out_dir = Path(out_dir)
     # ---- load and validate everything first (frame sizes before any core is built)
@@ -307,6 +309,9 @@ def build_rtl(
     if maps:
         files.append(write_text_atomic(out_dir / "octofuzz_regs.h", render_c_header(maps)))
         files.append(write_text_atomic(out_dir / "regmap.md", render_markdown(maps)))
+        files += [
+            write_text_atomic(out_dir / f"{rmap.core}.rdl", render_systemrdl(rmap)) for rmap in maps
+        ]
 
     if check:
         for core in cores:

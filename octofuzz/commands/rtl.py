@@ -93,7 +93,7 @@ def run(args) -> int:
                 f" + {shown(cb.axis_core, tmp, out)}"
             )
     print(
-        f"{out}/octofuzz_regs.h, regmap.md, manifest.json "
+        f"{out}/octofuzz_regs.h, regmap.md, <core>.rdl, manifest.json "
         f"({len(build.files)} files)"
         + ("" if args.no_check else "; pyslang and verilator -Wall: clean")
     )
