@@ -15,7 +15,7 @@ MEXHAT   ?= 640x360
 CORES    := --spec $(SPEC) $(addprefix --fixed ,$(FIXED)) $(addprefix --hopfield ,$(HOPFIELD)) \
             $(addprefix --mexhat ,$(MEXHAT))
 
-.PHONY: all venv test formal lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive cosim-mexhat clean
+.PHONY: all venv test formal lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive cosim-mexhat pynq-venv clean
 
 all: test
 
@@ -74,6 +74,14 @@ cosim-mexhat: $(STAMP)
 verify-exhaustive: $(STAMP)
 	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q.toml --exhaustive
 	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q-wavg.toml --exhaustive
+
+## make pynq-venv: build/pynq-venv for tests/test_driver_pynq.py (pynq 4.0 needs numpy < 2)
+pynq-venv: build/pynq-venv/.installed-stamp
+
+build/pynq-venv/.installed-stamp: tests/pynq-venv.txt
+	$(PYTHON) -m venv build/pynq-venv
+	build/pynq-venv/bin/python -m pip install --quiet -r tests/pynq-venv.txt
+	touch $@
 
 clean:
 	rm -rf build

@@ -9,9 +9,11 @@ per Hopfield spec its core, its bus module and top (same names); per
 ``--mexhat WIDTHxHEIGHT`` the Mexican-hat video core ``octofuzz_mexhat_<W>x<H>.sv`` and its
 AXI4-Stream video top ``octofuzz_mexhat_<W>x<H>_axis.sv``; then
 ``octofuzz_regs.h``, ``regmap.md``, one SystemRDL ``<core>.rdl`` per register map
-(:mod:`hw.systemrdl`), a Verilator waiver file ``<module>.vlt`` beside each Amaranth-emitted
-``.sv`` and ``manifest.json``. Every input is loaded and validated before the first file is
-written; each file is written atomically.
+(:mod:`hw.systemrdl`), the Vivado scripts and board constraints in ``vivado/``
+(:mod:`hw.vivado`), a FuseSoC ``<core>.core`` per AXI4-Lite core (:mod:`hw.fusesoc`), a
+Verilator waiver file ``<module>.vlt`` beside each Amaranth-emitted ``.sv`` and
+``manifest.json``. Every input is loaded and validated before the first file is written; each
+file is written atomically.
 """
 
 from __future__ import annotations
@@ -148,9 +150,11 @@ def build_rtl(
     from hw.axil import STREAM_TOP_WAIVERS, AxiLiteFuzzy, render_axil_top
     from hw.axil_regfile import BUS_WAIVERS
     from hw.axis import AxiStreamFuzzy, render_axis_top
-    from hw.emit import emit_sv, write_manifest
+    from hw.emit import emit_sv, tool_versions, write_manifest
+    from hw.fusesoc import write_core_files
     from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
     from hw.systemrdl import render_systemrdl
+    from hw.vivado import write_vivado_files
 
     out_dir = Path(out_dir)
     # ---- load and validate everything first (frame sizes before any core is built)
@@ -312,6 +316,15 @@ def build_rtl(
         files += [
             write_text_atomic(out_dir / f"{rmap.core}.rdl", render_systemrdl(rmap)) for rmap in maps
         ]
+    board_files = write_vivado_files(out_dir, cores, maps, write_text_atomic)
+    files += board_files
+    files += write_core_files(
+        out_dir,
+        cores,
+        write_text_atomic,
+        version=tool_versions()["octofuzz"],
+        block_design=board_files[0],
+    )
 
     if check:
         for core in cores:

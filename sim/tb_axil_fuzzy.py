@@ -21,9 +21,10 @@ import json
 import os
 
 import cocotb
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, RisingEdge, Timer
-from cocotbext.axi import AxiLiteBus, AxiLiteMaster
+from cocotb.triggers import RisingEdge, Timer
+from cocotbext.axi import AxiLiteMaster
+
+from sim.mmio_bridge import start_axil_master
 
 _CFG = json.loads(open(os.environ["OCTOFUZZ_TB_CONFIG"]).read())
 REGS = _CFG["regs"]
@@ -36,15 +37,7 @@ def _signed32(v: int) -> int:
 
 
 async def _setup(dut) -> AxiLiteMaster:
-    Clock(dut.aclk, 10, unit="ns").start()
-    axil = AxiLiteMaster(
-        AxiLiteBus.from_prefix(dut, "s_axi"), dut.aclk, dut.aresetn, reset_active_level=False
-    )
-    dut.aresetn.value = 0
-    await ClockCycles(dut.aclk, 5)
-    dut.aresetn.value = 1
-    await ClockCycles(dut.aclk, 3)
-    return axil
+    return await start_axil_master(dut)
 
 
 async def _write_inputs(axil, values) -> None:

@@ -6,6 +6,7 @@ import argparse
 import csv
 import errno
 import io
+from pathlib import Path
 
 import pytest
 
@@ -94,11 +95,12 @@ def test_failed_rtl_run_keeps_the_earlier_good_run(tmp_path, capsys):
     out = tmp_path / "rtl"
     argv = ["rtl", "--spec", "paper", "--fixed", "paper-q8-wavg", "--no-check", "--out", str(out)]
     assert cli.main(argv) == 0
-    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert Path("vivado/project.tcl") in before  # the tree has a subfolder too
     bad = tmp_path / "bad.toml"
     bad.write_text('[fixed]\nname = "x"\narchitecture = "wavg"\n[formats]\ninput = "sQ99.0"\n')
     assert cli.main([*argv[:4], str(bad), *argv[5:]]) == 2
-    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == [".rtl.lock", "bad.toml", "rtl"]
 
 

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""``octofuzz rtl``: SystemVerilog cores, AXI4-Lite tops, register map and manifest."""
+"""``octofuzz rtl``: SystemVerilog cores, AXI4-Lite tops, register map, Vivado scripts, FuseSoC
+cores and manifest."""
 
 from __future__ import annotations
 
@@ -22,7 +23,8 @@ def register(tree) -> None:
     p = tree.add(
         ("rtl",),
         help="emit SystemVerilog (cores + AXI4-Lite tops), register map "
-        "(octofuzz_regs.h, regmap.md) and manifest.json",
+        "(octofuzz_regs.h, regmap.md, <core>.rdl), Vivado scripts (vivado/), FuseSoC cores "
+        "and manifest.json",
     )
     p.add_argument("--spec", required=True, help="fuzzy spec: TOML/.fis path or built-in name")
     p.add_argument(
@@ -93,7 +95,8 @@ def run(args) -> int:
                 f" + {shown(cb.axis_core, tmp, out)}"
             )
     print(
-        f"{out}/octofuzz_regs.h, regmap.md, <core>.rdl, manifest.json "
+        f"{out}/octofuzz_regs.h, regmap.md, <core>.rdl (SystemRDL), <core>.core (FuseSoC), "
+        "vivado/ (project.tcl, block_design.tcl, ooc.tcl, selftest_<board>.xdc), manifest.json "
         f"({len(build.files)} files)"
         + ("" if args.no_check else "; pyslang and verilator -Wall: clean")
     )
