@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import os
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,6 +56,12 @@ class VerifyRun:
     vector_set: str
     report: CosimReport
     planted: bool = False
+    #: the emitted core and the model it was compared with, and ``rows(start, stop)``: the
+    #: raw input rows of run indices ``[start, stop)`` (for :mod:`sim.waves`)
+    dut: object = None
+    model: FixedModel | None = None
+    rows: Callable[[int, int], np.ndarray] | None = None
+    total: int = 0
 
 
 def directed_raw(spec, constants) -> np.ndarray:
@@ -115,6 +122,13 @@ def verify(
             for k in range(jobs)
         ]
         vector_set = f"exhaustive ({total} input combinations)"
+
+        def rows(a: int, b: int) -> np.ndarray:
+            # chunks of one row: chunk k is row k of the enumeration
+            fmts = constants.input_formats
+            return np.concatenate(
+                [next(exhaustive_shard(fmts, shard=k, chunk=1))[1] for k in range(a, b)]
+            )
     else:
         directed = directed_raw(spec, constants)
         rand = random_raw(constants.input_formats, count, seed=seed)
@@ -125,8 +139,12 @@ def verify(
             _chunked(x[a:b], int(a), chunk) for a, b in zip(bounds[:-1], bounds[1:], strict=True)
         ]
         vector_set = f"directed ({len(directed)}) + random ({count}, seed {seed})"
+        total = len(x)
+
+        def rows(a: int, b: int) -> np.ndarray:
+            return x[a:b]
+
     if progress is not None:
-        total = total if exhaustive else len(x)
         shards = _counted(shards, total, progress)
     report = harness_check_sharded(
         dut,
@@ -144,4 +162,8 @@ def verify(
         vector_set=vector_set,
         report=report,
         planted=plant_lsb,
+        dut=dut,
+        model=model,
+        rows=rows,
+        total=total,
     )

@@ -3,8 +3,10 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from golden.errors import UserError
-from octofuzz.options import JOBS, SEED, integer
+from octofuzz.options import JOBS, SEED, integer, output_dir
 
 __all__ = ["register", "run", "PAIRS_PER_S", "BYTES_PER_PAIR", "MAX_COUNT"]
 
@@ -16,6 +18,8 @@ PAIRS_PER_S = 190_000
 BYTES_PER_PAIR = 96
 #: Most random pairs one run takes (about 1.5 h at PAIRS_PER_S).
 MAX_COUNT = 10**9
+#: Most vectors ``--waves`` traces (a full VCD grows by about 1 kB per vector).
+MAX_WAVES = 20_000
 
 
 def run(args) -> int:
@@ -24,10 +28,16 @@ def run(args) -> int:
     from golden.spec_loader import load_spec
     from octofuzz.progress import Progress, announce
     from sim.fuzzy_verify import verify
+    from sim.waves import capture, window_rows
 
     if args.exhaustive and args.count is not None:
         raise UserError("--count and --exhaustive: give one of them, not both")
     count = args.count if args.count is not None else 100_000
+    if args.waves and (args.exhaustive or count > MAX_WAVES):
+        raise UserError(
+            f"--waves: a full VCD is for a short run: give --count N with N <= {MAX_WAVES} "
+            "(a mismatch always leaves a VCD of its window)"
+        )
     spec = load_spec(args.spec)
     config = load_fixed_config(args.fixed, spec)
     if args.exhaustive:
@@ -68,10 +78,38 @@ def run(args) -> int:
     print(f"compared     {rep.count} vectors, every output word and flag")
     print(f"mismatches   {rep.mismatches}")
     print(f"time         {rep.seconds:.1f} s, {rep.per_second:,.0f} pairs/s, {rep.cycles} cycles")
+    if args.waves:
+        cap = capture(
+            run_.dut,
+            run_.model,
+            run_.rows(0, run_.total),
+            start=0,
+            out_dir=args.waves_out,
+            what="full",
+        )
+        print(f"waves        {cap.vcd} ({cap.vectors} vectors), golden values: {cap.csv}")
     if rep.mismatches:
         print(f"first {len(rep.first)} mismatches:")
         for m in rep.first:
             print("  " + m.describe())
+        index = rep.first[0].index if rep.first else -1
+        if index >= 0:
+            a, b = window_rows(run_.total, index)
+            cap = capture(
+                run_.dut,
+                run_.model,
+                run_.rows(a, b),
+                start=a,
+                out_dir=args.waves_out,
+                what="mismatch",
+            )
+            where = (
+                f"#{cap.first_fail} at {cap.fail_time_ns} ns"
+                if cap.first_fail is not None
+                else "not reproduced"
+            )
+            print(f"waves        {cap.vcd} (vectors #{a}..#{b - 1}; first mismatch {where})")
+            print(f"golden       {cap.csv}")
         return 1
     return 0
 
@@ -101,6 +139,18 @@ def register(tree) -> None:
         "--plant-lsb",
         action="store_true",
         help="self-check: give golden/ one constant off by one LSB; must report mismatches",
+    )
+    p.add_argument(
+        "--waves",
+        action="store_true",
+        help=f"also write a VCD of the whole run (at most {MAX_WAVES} vectors) and its golden CSV",
+    )
+    p.add_argument(
+        "--waves-out",
+        type=output_dir,
+        default=Path("build/waves"),
+        help="folder for the VCD + CSV files (--waves, and the window around a first mismatch; "
+        "default build/waves)",
     )
     p.add_argument("--yes", action="store_true", help="start a run estimated over 4 hours")
     p.set_defaults(func=run)
