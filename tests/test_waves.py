@@ -12,44 +12,8 @@ import pytest
 from hw_fixtures import constants_for, write_tiny
 
 from octofuzz import cli
-
-
-def vcd_values(path, names: set[str]) -> tuple[dict[str, list[tuple[int, int]]], int]:
-    """{signal name: [(time, value), ...]} of the signals ``names`` (first declaration), and
-    the time unit in ps. By hand (a few lines): pyvcd 0.4, amaranth's pin, refuses Verilator's
-    ``$scope module $rootio`` and pyvcd 0.5 cannot be installed beside amaranth 0.5."""
-    text = open(path).read()
-    header, _, body = text.partition("$enddefinitions")
-    m = re.search(r"\$timescale\s+(\d+)\s*(s|ms|us|ns|ps)\s+\$end", header)
-    unit = (
-        int(m.group(1)) * {"s": 10**12, "ms": 10**9, "us": 10**6, "ns": 1000, "ps": 1}[m.group(2)]
-    )
-    ids = {}
-    for code, ref in re.findall(r"\$var\s+\S+\s+\d+\s+(\S+)\s+(\S+)", header):
-        if ref in names:
-            ids.setdefault(code, ref)
-    out: dict[str, list[tuple[int, int]]] = {n: [] for n in ids.values()}
-    now = 0
-    tokens = iter(body.split()[1:])  # after "$enddefinitions": "$end", then the changes
-    for tok in tokens:
-        if tok.startswith("#"):
-            now = int(tok[1:])
-        elif tok[0] in "bB":  # vector: b<bits> <id>
-            code = next(tokens)
-            if code in ids:
-                out[ids[code]].append((now, int(tok[1:].replace("x", "0").replace("z", "0"), 2)))
-        elif tok[0] in "01xz" and tok[1:] in ids:  # scalar: <bit><id>
-            out[ids[tok[1:]]].append((now, int(tok[0] == "1")))
-    return out, unit
-
-
-def value_at(changes: list[tuple[int, int]], t: int) -> int:
-    v = None
-    for time, value in changes:
-        if time > t:
-            break
-        v = value
-    return v
+from sim.vcd_signals import read_vcd as vcd_values
+from sim.vcd_signals import value_at
 
 
 @pytest.mark.xdist_group("waves")
