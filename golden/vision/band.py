@@ -165,8 +165,15 @@ def sample_band(image: np.ndarray, band: Band, inner: float, rows: int) -> np.nd
     return cv2.remap(image, map_x, map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
 
 
-def band_lighting(gray: np.ndarray, band: Band, params: VisionParams = DEFAULT_PARAMS):
-    """Light on the band per column: ``(gain, glare)``, float64 arrays of width w.
+def band_lighting(
+    gray: np.ndarray,
+    band: Band,
+    params: VisionParams = DEFAULT_PARAMS,
+    rows: np.ndarray | None = None,
+):
+    """Light on the band: ``(gain, glare)``; ``glare`` per column (w,), ``gain`` per column
+    (w,), or per row and column (len(rows), w) for the band rows ``rows`` (offsets from
+    the centre line in half-heights, as :func:`sample_band` samples them).
 
     Read from the surfaces just outside the band (``illum_near`` .. ``illum_far``
     half-heights from the centre line, above and below): their median per column.
@@ -174,15 +181,22 @@ def band_lighting(gray: np.ndarray, band: Band, params: VisionParams = DEFAULT_P
     over ``glare_window_frac`` of the width (a blob narrower than the window stands
     out, a shadow's step does not). Shadows are multiplicative: ``gain`` = the
     glare-free median over its ``illum_ref_pct`` percentile, at most 1. Both are
-    smoothed along x (sigma ``illum_smooth_px``) and averaged over the two sides;
-    the band is then corrected as ``(band - glare) / gain``.
+    smoothed along x (sigma ``illum_smooth_px``); the band is then corrected as
+    ``(band - glare) / gain``.
+
+    A cast shadow's edge is straight but crosses the band at any angle: what the
+    surface above the band shows at column ``x`` the surface below shows at ``x - L``.
+    With ``illum_align`` the lag ``L`` (at most ``illum_max_lag`` of the width) is the one
+    that best correlates the two sides' log light, and each band row reads both sides
+    along the shadow's direction, weighted by its distance to them; otherwise the two
+    sides are averaged column by column.
     """
     h, w = gray.shape
     x = np.arange(w)
     centre, half = band.centre(x), band.half(x)
     sigma = params.illum_smooth_px * w / 640.0
     win = max(3, int(params.glare_window_frac * w) | 1)
-    gains, glares = [], []
+    gains, glares = {}, []
     for sign in (-1.0, 1.0):
         t = np.linspace(params.illum_near, params.illum_far, 6)[:, None]
         ys = centre[None, :] + sign * t * half[None, :]
@@ -202,11 +216,50 @@ def band_lighting(gray: np.ndarray, band: Band, params: VisionParams = DEFAULT_P
         ref = np.percentile(lit, params.illum_ref_pct)
         if ref <= 1e-3:
             continue
-        gains.append(np.clip(lit / ref, 0.2, 1.0))
+        gains[sign] = np.clip(lit / ref, 0.2, 1.0)
         glares.append(glare)
     if not gains:
-        return np.ones(w), np.zeros(w)
-    return np.mean(gains, axis=0), np.mean(glares, axis=0)
+        one = np.ones(w) if rows is None else np.ones((len(rows), w))
+        return one, np.zeros(w)
+    glare = np.mean(glares, axis=0)
+    if len(gains) == 1 or not params.illum_align or rows is None:
+        gain = np.mean(list(gains.values()), axis=0)
+        return (gain if rows is None else np.broadcast_to(gain, (len(rows), w)).copy()), glare
+    top, bot = gains[-1.0], gains[1.0]
+    lag, corr = _shadow_lag(top, bot, int(params.illum_max_lag * w))
+    if corr < params.illum_min_corr:  # the two sides' variations are not one shadow's
+        lag = 0
+    # row offset r (half-heights, + = below): the top line is at -T, the bottom one at +T
+    t_mid = 0.5 * (params.illum_near + params.illum_far)
+    r = np.asarray(rows, dtype=np.float64)[:, None]
+    wb = np.clip((r + t_mid) / (2 * t_mid), 0.0, 1.0)  # weight of the bottom side
+    xt = x[None, :] + lag * wb  # where the top line sees the light of (x, r)
+    xb = x[None, :] - lag * (1 - wb)
+    gain = (1 - wb) * np.interp(xt, x, top) + wb * np.interp(xb, x, bot)
+    return gain, glare
+
+
+def _shadow_lag(top: np.ndarray, bot: np.ndarray, max_lag: int) -> tuple[int, float]:
+    """``(L, r)``: the lag ``L`` (columns) maximising the correlation ``r`` of
+    ``log top(u)`` with ``log bot(u - L)`` over at least half of the width; (0, 0)
+    when neither side varies (no shadow edge to align)."""
+    a, b = np.log(top), np.log(bot)
+    if max(a.std(), b.std()) < 0.05 or max_lag < 1:
+        return 0, 0.0
+    n = len(a)
+    best, best_lag = -np.inf, 0
+    for lag in range(-max_lag, max_lag + 1):
+        # pairs (u, u - lag) inside [0, n)
+        u0, u1 = max(0, lag), min(n, n + lag)
+        if u1 - u0 < n // 2:
+            continue
+        x1, x2 = a[u0:u1], b[u0 - lag : u1 - lag]
+        x1, x2 = x1 - x1.mean(), x2 - x2.mean()
+        den = np.sqrt((x1 * x1).sum() * (x2 * x2).sum())
+        c = (x1 * x2).sum() / den if den > 1e-12 else -np.inf
+        if c > best:
+            best, best_lag = c, lag
+    return best_lag, float(best)
 
 
 def _smooth_row(v: np.ndarray, sigma: float) -> np.ndarray:

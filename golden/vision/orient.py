@@ -103,8 +103,13 @@ def axis_score(image: np.ndarray, angle_deg: float, params: VisionParams = DEFAU
     filled = np.where(np.isfinite(row), row, np.nanmin(row))
     sm = cv2.GaussianBlur(filled.reshape(-1, 1).astype(np.float32), (1, 0), 1.5).ravel()
     sm = np.where(np.isfinite(row), sm, -np.inf)
-    peak = int(np.argmax(sm))
     base = float(np.nanmedian(row))
+    # a short row (a corner of the rotated image) is a small sample: its mean can beat the
+    # kerb's row by chance; its excess over the median is discounted by its length
+    weight = (n / max(int(n.max()), 1)) ** params.orient_length_weight
+    ok_row = np.isfinite(row)
+    sm = np.where(ok_row, base + (np.where(ok_row, sm, base) - base) * weight, -np.inf)
+    peak = int(np.argmax(sm))
     top = float(sm[peak])
     above = sm >= base + 0.5 * (top - base)
     a = b = peak

@@ -48,6 +48,9 @@ class VisionParams:
         ``orient_coarse_deg`` [6]: first angle step over [0, 180), refined twice
         by a third (2 steps each side); ``orient_min_run`` [0.3]: rows of the
         rotated image shorter than this share of its smaller side are not scored;
+        ``orient_length_weight`` [0.5]: a row's excess score over the median row is
+        multiplied by (its length / the longest row's) to this power (a short corner
+        row is a small sample and wins by chance);
         ``strip_aspect`` [0.5625]: strip height / length (the strip is resampled to
         ``work_width`` columns); ``strip_end_margin`` [0.0]: the strip ends where the
         band's centre line comes within this many half-heights (its estimate from
@@ -85,14 +88,19 @@ class VisionParams:
         read from the surfaces between ``illum_near`` [1.4] and ``illum_far`` [2.2]
         half-heights from the band's centre line, above and below, as the median
         per column over its ``illum_ref_pct`` [90] percentile, smoothed along x
-        with sigma ``illum_smooth_px`` [8] (``illum_correct`` [True]); glare, the
+        with sigma ``illum_smooth_px`` [8] (``illum_correct`` [True]); with
+        ``illum_align`` [True] a cast shadow's slant across the band is followed: the
+        lag (at most ``illum_max_lag`` [0.2] of the width) that best correlates the
+        light read above and below the band, if that correlation reaches
+        ``illum_min_corr`` [0.7], shifts the two readings for each band row in
+        proportion to its distance from them (else they are averaged per column); glare, the
         excess of that median over its running median across ``glare_window_frac``
         [0.5] of the width minus ``glare_tolerance`` [0.03], is subtracted first
         (``glare_correct`` [True]) except from saturated pixels (>= ``saturated``
         [0.98]), which lost it to clipping; then
         intensities are normalised to [0, 1] between the local black and white
         levels (``norm_percentiles`` [(3, 97)] over ``norm_window_blocks`` [4]
-        block widths of band); a pixel is black if <= ``black_max`` [0.25], white
+        block widths of band; per row with ``norm_per_row`` [False]); a pixel is black if <= ``black_max`` [0.25], white
         if >= ``white_min`` [0.7], grey in between; a block is 1 / -1 when more
         than ``majority`` [0.5] of its pixels are white / black, else 0.
         ``block_margin`` [0.12]: share of the block width trimmed on each side
@@ -115,6 +123,7 @@ class VisionParams:
     orient_search_width: int = 192
     orient_coarse_deg: float = 6.0
     orient_min_run: float = 0.3
+    orient_length_weight: float = 0.5
     strip_aspect: float = 0.5625
     strip_end_margin: float = 0.0
     strip_poly_degree: int = 1
@@ -139,12 +148,16 @@ class VisionParams:
     illum_far: float = 2.2
     illum_ref_pct: float = 90.0
     illum_smooth_px: float = 8.0
+    illum_align: bool = True
+    illum_max_lag: float = 0.2
+    illum_min_corr: float = 0.7
     glare_correct: bool = True
     glare_window_frac: float = 0.5
     glare_tolerance: float = 0.03
     saturated: float = 0.98
     norm_percentiles: tuple[float, float] = (3.0, 97.0)
     norm_window_blocks: float = 4.0
+    norm_per_row: bool = False
     black_max: float = 0.25
     white_min: float = 0.7
     majority: float = 0.5

@@ -140,12 +140,13 @@ def analyse_image(
         profile = limit_profile(profile, band_gray, params.limit_grey_weight)
     limits, bw = find_limits(profile, params)
     if params.illum_correct:
-        gain, glare = band_lighting(gray, band, params)
+        offsets = np.linspace(-params.band_inner, params.band_inner, rows)
+        gain, glare = band_lighting(gray, band, params, offsets)
         # a saturated pixel lost the glare added to it: do not subtract it again
         deglared = np.where(
             band_gray >= params.saturated, band_gray, band_gray - glare[None, :].astype(np.float32)
         )
-        band_gray = deglared / gain[None, :].astype(np.float32)
+        band_gray = deglared / gain.astype(np.float32)
     norm = normalise_band(band_gray, bw, params)
 
     classes = []
