@@ -81,7 +81,7 @@ class VisionParams:
         limits are the chain of columns with the most edge evidence whose gaps lie
         between ``min_block_frac`` [0.04] and ``max_block_frac`` [0.30] of the image
         width and change by at most a factor ``gap_ratio`` [1.2] from one block to
-        the next; a border segment narrower than ``edge_block_min`` [0.5] of its
+        the next; a border segment narrower than ``edge_block_min`` [0.3] of its
         neighbour is dropped.
     Classification (Figure 8)
         the band is first divided by the relative light falling on it (shadows),
@@ -100,8 +100,8 @@ class VisionParams:
         [0.98]), which lost it to clipping; then
         intensities are normalised to [0, 1] between the local black and white
         levels (``norm_percentiles`` [(3, 97)] over ``norm_window_blocks`` [4]
-        block widths of band; per row with ``norm_per_row`` [False]); a pixel is black if <= ``black_max`` [0.25], white
-        if >= ``white_min`` [0.7], grey in between; a block is 1 / -1 when more
+        block widths of band); a pixel is black if <= ``black_max`` [0.25], white
+        if >= ``white_min`` [0.71], grey in between; a block is 1 / -1 when more
         than ``majority`` [0.5] of its pixels are white / black, else 0.
         ``block_margin`` [0.12]: share of the block width trimmed on each side
         (blurred limits). ``min_contrast`` [0.12]: a local white-black span below
@@ -142,7 +142,7 @@ class VisionParams:
     gap_ratio: float = 1.2
     limit_baseline_pct: float = 65.0
     limit_cost: float = 0.1
-    edge_block_min: float = 0.5
+    edge_block_min: float = 0.3
     illum_correct: bool = True
     illum_near: float = 1.4
     illum_far: float = 2.2
@@ -157,9 +157,8 @@ class VisionParams:
     saturated: float = 0.98
     norm_percentiles: tuple[float, float] = (3.0, 97.0)
     norm_window_blocks: float = 4.0
-    norm_per_row: bool = False
     black_max: float = 0.25
-    white_min: float = 0.7
+    white_min: float = 0.71
     majority: float = 0.5
     block_margin: float = 0.12
     min_contrast: float = 0.12

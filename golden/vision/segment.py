@@ -128,25 +128,19 @@ def normalise_band(
     step = max(1, int(width / 4))
     centres = np.arange(0, n, step)
     half = max(2, int(params.norm_window_blocks * width / 2))
-    if params.norm_per_row:
-        # the kerb's vertical face is darker than its top face (and the arris darker
-        # still): levels per row, so that each face is compared with its own white
-        g_lo, g_hi = np.percentile(band_gray, (plo, phi), axis=1)[:, :, None]
     lows, highs = [], []
     for c in centres:
         win = band_gray[:, max(0, c - half) : min(n, c + half + 1)]
-        axis = 1 if params.norm_per_row else None
-        lo, hi = np.percentile(win, (plo, phi), axis=axis)
-        lo, hi = np.reshape(lo, (-1, 1)), np.reshape(hi, (-1, 1))
-        low = hi - lo < params.min_contrast
-        lows.append(np.where(low, g_lo, lo))
-        highs.append(np.where(low, g_hi, hi))
+        lo, hi = np.percentile(win, (plo, phi))
+        if hi - lo < params.min_contrast:
+            lo, hi = g_lo, g_hi
+        lows.append(lo)
+        highs.append(hi)
     x = np.arange(n)
-    lows_a, highs_a = np.hstack(lows), np.hstack(highs)  # (1 or rows, len(centres))
-    lo_x = np.stack([np.interp(x, centres, r) for r in lows_a])
-    hi_x = np.stack([np.interp(x, centres, r) for r in highs_a])
+    lo_x = np.interp(x, centres, lows)
+    hi_x = np.interp(x, centres, highs)
     span = np.maximum(hi_x - lo_x, 1e-3)
-    return np.clip((band_gray - lo_x) / span, 0.0, 1.0).astype(np.float32)
+    return np.clip((band_gray - lo_x[None, :]) / span[None, :], 0.0, 1.0).astype(np.float32)
 
 
 def ternary_value(pixels: np.ndarray, params: VisionParams = DEFAULT_PARAMS) -> int:
