@@ -186,10 +186,11 @@ def band_lighting(
 
     A cast shadow's edge is straight but crosses the band at any angle: what the
     surface above the band shows at column ``x`` the surface below shows at ``x - L``.
-    With ``illum_align`` the lag ``L`` (at most ``illum_max_lag`` of the width) is the one
-    that best correlates the two sides' log light, and each band row reads both sides
-    along the shadow's direction, weighted by its distance to them; otherwise the two
-    sides are averaged column by column.
+    With ``illum_align`` each band row reads both sides along the shadow's direction,
+    weighted by its distance to them: the lag ``L`` (at most ``illum_max_lag`` of the
+    width) is the one that best correlates the two sides' log light, or 0 if that
+    correlation is below ``illum_min_corr`` (not one shadow: the same column of both);
+    without it the two sides are averaged column by column.
     """
     h, w = gray.shape
     x = np.arange(w)

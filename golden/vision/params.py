@@ -92,8 +92,9 @@ class VisionParams:
         ``illum_align`` [True] a cast shadow's slant across the band is followed: the
         lag (at most ``illum_max_lag`` [0.2] of the width) that best correlates the
         light read above and below the band, if that correlation reaches
-        ``illum_min_corr`` [0.7], shifts the two readings for each band row in
-        proportion to its distance from them (else they are averaged per column); glare, the
+        ``illum_min_corr`` [0.7] (else 0), shifts the two readings for each band row
+        in proportion to its distance from them, which weights them (without
+        ``illum_align`` they are averaged per column); glare, the
         excess of that median over its running median across ``glare_window_frac``
         [0.5] of the width minus ``glare_tolerance`` [0.03], is subtracted first
         (``glare_correct`` [True]) except from saturated pixels (>= ``saturated``

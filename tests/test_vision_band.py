@@ -1,0 +1,64 @@
+# SPDX-License-Identifier: MIT
+"""Light on the band under a cast shadow whose edge crosses the band slanted."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from golden.vision.band import Band, band_lighting
+from golden.vision.params import DEFAULT_PARAMS
+
+W, H = 640, 120
+CENTRE, HALF = 60.0, 10.0
+X0 = 300.0  # where the shadow edge crosses the band's centre line
+SLANT = 2.0  # the edge moves 2 columns per row: 36 columns between the two read lines
+
+
+def _light(x, y):
+    """Lit (1.0) right of the slanted edge, shadow (0.5) left of it, 2-column soft edge."""
+    d = (x - X0) + (y - CENTRE) * SLANT
+    return 0.5 + 0.5 / (1.0 + np.exp(-d / 2.0))
+
+
+def _scene():
+    yy, xx = np.mgrid[0:H, 0:W].astype(np.float64)
+    grey = 0.6 * _light(xx, yy)  # a flat surface under the shadow
+    return grey.astype(np.float32), Band((CENTRE,), (HALF,))
+
+
+@pytest.mark.parametrize("offset", [-0.5, 0.0, 0.5])
+def test_aligned_gain_follows_the_slanted_shadow_edge(offset):
+    grey, band = _scene()
+    rows = np.array([offset])
+    gain, glare = band_lighting(grey, band, DEFAULT_PARAMS, rows)
+    assert gain.shape == (1, W) and glare.shape == (W,)
+    y = CENTRE + offset * HALF
+    cols = np.array([X0 - 60, X0 - 20, X0 + 20, X0 + 60]) - (y - CENTRE) * SLANT
+    truth = _light(cols, y)  # relative light: the lit side is the reference (1.0)
+    got = np.interp(cols, np.arange(W), gain[0])
+    assert np.abs(got - truth).max() < 0.06
+
+
+def test_column_average_is_wrong_between_the_two_read_lines():
+    # without the alignment the two sides disagree near the edge: half-way values
+    grey, band = _scene()
+    params = DEFAULT_PARAMS.with_(illum_align=False)
+    gain, _ = band_lighting(grey, band, params, np.array([0.0]))
+    got = np.interp([X0 - 20, X0 + 20], np.arange(W), gain[0])
+    assert np.abs(got - 0.75).max() < 0.05  # truth there: 0.5 and 1.0
+
+
+def test_uncorrelated_sides_are_read_in_the_same_column():
+    # above: a shadow step; below: even light. No lag matches them (lag 0): each row
+    # weights the same column of both sides by its distance to them
+    grey, band = _scene()
+    grey[int(CENTRE) :, :] = 0.6
+    rows = np.array([-0.5, 0.5])
+    gain, _ = band_lighting(grey, band, DEFAULT_PARAMS, rows)
+    top, _ = band_lighting(grey[: int(CENTRE)], band, DEFAULT_PARAMS, rows)  # top side alone
+    t = 0.5 * (DEFAULT_PARAMS.illum_near + DEFAULT_PARAMS.illum_far)
+    w_bottom = (rows + t) / (2 * t)
+    for k in range(2):
+        want = (1 - w_bottom[k]) * top[k] + w_bottom[k] * 1.0
+        np.testing.assert_allclose(gain[k], want, atol=1e-6)
