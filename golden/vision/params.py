@@ -48,6 +48,9 @@ class VisionParams:
         ``orient_coarse_deg`` [6]: first angle step over [0, 180), refined twice
         by a third (2 steps each side); ``orient_min_run`` [0.3]: rows of the
         rotated image shorter than this share of its smaller side are not scored;
+        ``orient_length_weight`` [0.5]: a row's excess score over the median row is
+        multiplied by (its length / the longest row's) to this power (a short corner
+        row is a small sample and wins by chance);
         ``strip_aspect`` [0.5625]: strip height / length (the strip is resampled to
         ``work_width`` columns); ``strip_end_margin`` [0.0]: the strip ends where the
         band's centre line comes within this many half-heights (its estimate from
@@ -78,14 +81,20 @@ class VisionParams:
         limits are the chain of columns with the most edge evidence whose gaps lie
         between ``min_block_frac`` [0.04] and ``max_block_frac`` [0.30] of the image
         width and change by at most a factor ``gap_ratio`` [1.2] from one block to
-        the next; a border segment narrower than ``edge_block_min`` [0.5] of its
+        the next; a border segment narrower than ``edge_block_min`` [0.3] of its
         neighbour is dropped.
     Classification (Figure 8)
         the band is first divided by the relative light falling on it (shadows),
         read from the surfaces between ``illum_near`` [1.4] and ``illum_far`` [2.2]
         half-heights from the band's centre line, above and below, as the median
         per column over its ``illum_ref_pct`` [90] percentile, smoothed along x
-        with sigma ``illum_smooth_px`` [8] (``illum_correct`` [True]); glare, the
+        with sigma ``illum_smooth_px`` [8] (``illum_correct`` [True]); with
+        ``illum_align`` [True] a cast shadow's slant across the band is followed: the
+        lag (at most ``illum_max_lag`` [0.2] of the width) that best correlates the
+        light read above and below the band, if that correlation reaches
+        ``illum_min_corr`` [0.7] (else 0), shifts the two readings for each band row
+        in proportion to its distance from them, which weights them (without
+        ``illum_align`` they are averaged per column); glare, the
         excess of that median over its running median across ``glare_window_frac``
         [0.5] of the width minus ``glare_tolerance`` [0.03], is subtracted first
         (``glare_correct`` [True]) except from saturated pixels (>= ``saturated``
@@ -93,7 +102,7 @@ class VisionParams:
         intensities are normalised to [0, 1] between the local black and white
         levels (``norm_percentiles`` [(3, 97)] over ``norm_window_blocks`` [4]
         block widths of band); a pixel is black if <= ``black_max`` [0.25], white
-        if >= ``white_min`` [0.7], grey in between; a block is 1 / -1 when more
+        if >= ``white_min`` [0.71], grey in between; a block is 1 / -1 when more
         than ``majority`` [0.5] of its pixels are white / black, else 0.
         ``block_margin`` [0.12]: share of the block width trimmed on each side
         (blurred limits). ``min_contrast`` [0.12]: a local white-black span below
@@ -115,6 +124,7 @@ class VisionParams:
     orient_search_width: int = 192
     orient_coarse_deg: float = 6.0
     orient_min_run: float = 0.3
+    orient_length_weight: float = 0.5
     strip_aspect: float = 0.5625
     strip_end_margin: float = 0.0
     strip_poly_degree: int = 1
@@ -133,12 +143,15 @@ class VisionParams:
     gap_ratio: float = 1.2
     limit_baseline_pct: float = 65.0
     limit_cost: float = 0.1
-    edge_block_min: float = 0.5
+    edge_block_min: float = 0.3
     illum_correct: bool = True
     illum_near: float = 1.4
     illum_far: float = 2.2
     illum_ref_pct: float = 90.0
     illum_smooth_px: float = 8.0
+    illum_align: bool = True
+    illum_max_lag: float = 0.2
+    illum_min_corr: float = 0.7
     glare_correct: bool = True
     glare_window_frac: float = 0.5
     glare_tolerance: float = 0.03
@@ -146,7 +159,7 @@ class VisionParams:
     norm_percentiles: tuple[float, float] = (3.0, 97.0)
     norm_window_blocks: float = 4.0
     black_max: float = 0.25
-    white_min: float = 0.7
+    white_min: float = 0.71
     majority: float = 0.5
     block_margin: float = 0.12
     min_contrast: float = 0.12
