@@ -69,7 +69,7 @@ bench: $(STAMP)
 
 ## make cosim-mexhat: the Mexican-hat video core on 3 whole generated 1280x720 frames (Verilator, full rate); exit 1 on any mismatch
 cosim-mexhat: $(STAMP)
-	$(BIN)/python -m sim.mexhat_cosim --size 1280x720 --count 3
+	$(BIN)/python -m octofuzz.vision.mexhat_cosim --size 1280x720 --count 3
 
 verify-exhaustive: $(STAMP)
 	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q.toml --exhaustive

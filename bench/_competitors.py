@@ -2,7 +2,7 @@
 """Time scikit-fuzzy and pyfuzzylite on a spec; runs INSIDE build/bench-venv (numpy < 2).
 
 Usage: ``python _competitors.py SPEC.json X.npy N_SKFUZZY N_FUZZYLITE OUT.json``.
-``SPEC.json`` is ``golden.spec_toml.spec_to_mapping(spec)``; only numpy, scikit-fuzzy,
+``SPEC.json`` is ``octofuzz.golden.spec_toml.spec_to_mapping(spec)``; only numpy, scikit-fuzzy,
 networkx and pyfuzzylite are imported (never golden/, whose numpy is 2.x).
 Writes ``{engine: {"seconds": s, "rows": n, "outputs": [[...]...]} | {"skipped": reason}}``.
 """

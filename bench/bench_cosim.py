@@ -3,9 +3,9 @@
 
 For both architectures of the default paper configs (12-bit inputs): N random pairs through
 
-- cocotb (:mod:`sim.tb_stream_vectors`, test ``vectors_at_full_rate``: one Python write and
+- cocotb (:mod:`octofuzz.sim.tb_stream_vectors`, test ``vectors_at_full_rate``: one Python write and
   read per vector and per cycle, Verilator VPI), and
-- the Verilator C++ harness (:mod:`sim.harness`, binary records over a pipe, golden model
+- the Verilator C++ harness (:mod:`octofuzz.sim.harness`, binary records over a pipe, golden model
   computed concurrently),
 
 printing vectors per second (wall and per CPU second of the simulator) and the projected
@@ -20,16 +20,16 @@ import tempfile
 import time
 from pathlib import Path
 
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from sim.fuzzy_cosim import (
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.fuzzy_cosim import (
     cocotb_check,
     expected_payload,
     harness_executable,
     prepare_fuzzy_dut,
 )
-from sim.fuzzy_vectors import exhaustive_count, random_raw
-from sim.harness import run_stream_harness
+from octofuzz.sim.fuzzy_vectors import exhaustive_count, random_raw
+from octofuzz.sim.harness import run_stream_harness
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ("paper-q-wavg", "paper-q")

@@ -13,9 +13,8 @@ import hashlib
 import time
 
 import numpy as np
-
-from golden.fixed import model_for
-from golden.spec_loader import load_spec
+from octofuzz.golden.fixed import model_for
+from octofuzz.golden.spec_loader import load_spec
 
 __all__ = ["main", "run_space"]
 

@@ -106,10 +106,10 @@ def _rate(rows: int, seconds: float) -> str:
 
 
 def main() -> int:
-    from golden.csv_io import read_columns, write_columns
-    from golden.reference import infer
-    from golden.spec_loader import load_spec
-    from golden.spec_toml import spec_to_mapping
+    from octofuzz.golden.csv_io import read_columns, write_columns
+    from octofuzz.golden.reference import infer
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.golden.spec_toml import spec_to_mapping
 
     OUT.mkdir(parents=True, exist_ok=True)
     spec = load_spec("paper")
@@ -136,8 +136,8 @@ def main() -> int:
 
     rows = [
         ("octofuzz eval (CLI, start-up incl.)", ROWS, min(walls), min(cpus)),
-        ("golden.reference.infer fast", ROWS, fast_wall, fast_cpu),
-        ("golden.reference.infer dense (naive)", DENSE_ROWS, dense_wall, dense_cpu),
+        ("octofuzz.golden.reference.infer fast", ROWS, fast_wall, fast_cpu),
+        ("octofuzz.golden.reference.infer dense (naive)", DENSE_ROWS, dense_wall, dense_cpu),
     ]
     competitors: dict[str, tuple[int, float, float]] = {}
     notes = []

@@ -2,7 +2,7 @@
 """Vision front-end throughput (images per second), whole pipeline from a decoded BGR image.
 
 Sizes: 3840x2160 (the camera of Table 1) and 1280x720, one realistic kerb image each
-(``golden.vision.realistic``, seed 2026, index 0). Per method, the realistic
+(``octofuzz.vision.realistic``, seed 2026, index 0). Per method, the realistic
 (orientation-free: axis search + rectified strip, the default) pipeline beside the
 current horizontal one (``orient=False``) on the same image, and the realistic one's
 cost as a multiple of the horizontal one's (wall-clock time and CPU time per image).
@@ -18,10 +18,9 @@ from __future__ import annotations
 import time
 
 import cv2
-
-from golden.vision.params import DEFAULT_PARAMS
-from golden.vision.pipeline import analyse_image
-from golden.vision.realistic import draw_realistic_scene
+from octofuzz.vision.params import DEFAULT_PARAMS
+from octofuzz.vision.pipeline import analyse_image
+from octofuzz.vision.realistic import draw_realistic_scene
 
 __all__ = ["main"]
 

@@ -11,7 +11,7 @@
 Special targets are handled deliberately, never replaced: a symbolic link is followed (the
 file or folder it names is replaced, the link stays); a FIFO or a character device
 (``/dev/null``, ``/dev/stdout``) is streamed to; a folder where a file is expected, a block
-device or a socket is refused with a :class:`~golden.errors.UserError`.
+device or a socket is refused with a :class:`~octofuzz.golden.errors.UserError`.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-from golden.errors import UserError
+from octofuzz.golden.errors import UserError
 
 __all__ = [
     "write_text_atomic",

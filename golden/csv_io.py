@@ -2,7 +2,7 @@
 """CSV of named numeric columns: strict reading with row/column errors, atomic writing.
 
 Reading refuses anything it cannot turn into a finite float with one line
-``FILE: row R (line L), column C: reason`` (:class:`golden.errors.InputDataError`);
+``FILE: row R (line L), column C: reason`` (:class:`octofuzz.golden.errors.InputDataError`);
 rows count data rows from 1, the header being line 1. Columns are found by
 header name, so extra columns and any column order are fine. Writing goes to a
 temporary file in the same directory and is renamed over the target only when
@@ -19,9 +19,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
-
-from golden.atomic_write import write_text_atomic
-from golden.errors import InputDataError
+from octofuzz.golden.atomic_write import write_text_atomic
+from octofuzz.golden.errors import InputDataError
 
 __all__ = ["read_columns", "format_columns", "write_columns"]
 

@@ -3,7 +3,7 @@
 
 With ``min`` implication the implied set of a rule is ``min(w, mu_s(g))``. The
 centroid needs only two linear functionals of the aggregated samples ``y(g)``
-(area and moment, :func:`golden.defuzz.centroid_weights`), and a weighted sum of
+(area and moment, :func:`octofuzz.golden.defuzz.centroid_weights`), and a weighted sum of
 a clipped fixed curve, ``C_f(L) = sum_g w_g * min(L, f_g)``, is a prefix sum:
 sort ``f`` once, then ``C_f(L) = sum_{f_g < L} w_g f_g + L * sum_{f_g >= L} w_g``
 with the split found by ``searchsorted``. So a row costs ``O(terms * log G)``
@@ -18,7 +18,7 @@ instead of ``O(rules * G)``.
   sets overlap on the grid contribute (13 for seven sets overlapping in pairs).
 - ``prod`` implication with ``sum`` aggregation is linear: ``sum_r w_r * A_s(r)``.
 
-:mod:`golden.reference` keeps the plain dense evaluation beside this one and
+:mod:`octofuzz.golden.reference` keeps the plain dense evaluation beside this one and
 the tests hold the two equal.
 """
 

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """MATLAB Fuzzy Logic Toolbox ``.fis`` files (Mamdani) as specs, both ways.
 
-Reading (:func:`parse_fis`, used by :func:`golden.spec_loader.load_spec`):
+Reading (:func:`parse_fis`, used by :func:`octofuzz.golden.spec_loader.load_spec`):
 
 - ``[System]``: ``Type='mamdani'``; ``AndMethod`` min | prod; ``ImpMethod``
   min | prod; ``AggMethod`` max | sum; ``DefuzzMethod`` centroid | bisector |
@@ -20,7 +20,7 @@ more antecedents (an OR rule with a single antecedent is the same rule as an AND
 one and is accepted), other membership types, Sugeno systems, ``probor``
 aggregation. Names that are not identifiers (``'very good'``) become
 identifiers (``very_good``). The float resolution is not part of a ``.fis``:
-it is :data:`golden.spec_loader.DEFAULT_RESOLUTION` (MATLAB's ``evalfis``
+it is :data:`octofuzz.golden.spec_loader.DEFAULT_RESOLUTION` (MATLAB's ``evalfis``
 samples 101 points by default).
 
 Writing (:func:`dumps_fis`) produces a file MATLAB's ``readfis`` accepts;
@@ -32,11 +32,11 @@ from __future__ import annotations
 import math
 import re
 
-from golden.errors import SpecError
-from golden.names import clean_identifier
-from golden.spec import FisSpec, FuzzySet, Variable
-from golden.spec_loader import DEFAULT_RESOLUTION, MAX_MAGNITUDE, spec_from_mapping
-from golden.spec_toml import spec_to_mapping
+from octofuzz.golden.errors import SpecError
+from octofuzz.golden.names import clean_identifier
+from octofuzz.golden.spec import FisSpec, FuzzySet, Variable
+from octofuzz.golden.spec_loader import DEFAULT_RESOLUTION, MAX_MAGNITUDE, spec_from_mapping
+from octofuzz.golden.spec_toml import spec_to_mapping
 
 __all__ = ["parse_fis", "dumps_fis"]
 
@@ -134,7 +134,7 @@ def _variable(ctx: _Lines, section: str, line_no: int, entries) -> tuple[dict, l
         raise ctx.fail(n, f"Range needs [lo hi], got {rng!r}")
     if not bounds[0] < bounds[1]:
         raise ctx.fail(n, f"empty or reversed Range {rng} (need lo < hi)")
-    from golden.spec_loader import _Ctx, check_span
+    from octofuzz.golden.spec_loader import _Ctx, check_span
 
     check_span(_Ctx(ctx.label), f"line {n}: Range", *bounds)
     sets: dict[str, list] = {}
@@ -185,7 +185,7 @@ def _variable(ctx: _Lines, section: str, line_no: int, entries) -> tuple[dict, l
 
 def _check_sets(ctx: _Lines, var: dict, mf_lines: list[int]) -> None:
     """Run the spec's set checks now, so an error names the .fis line."""
-    from golden.spec_loader import _Ctx, _fuzzy_set  # shared validation, file-local labels
+    from octofuzz.golden.spec_loader import _Ctx, _fuzzy_set  # shared validation, file-local labels
 
     lo, hi = var["range"]
     for (name, value), n in zip(var["sets"].items(), mf_lines, strict=True):

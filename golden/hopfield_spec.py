@@ -21,7 +21,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from golden.errors import SpecError, shown_key
+from octofuzz.golden.errors import SpecError, shown_key
 
 __all__ = [
     "HopfieldSpec",

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 
-from golden.errors import UserError
+from octofuzz.golden.errors import UserError
 
 __all__ = ["available_bytes", "format_bytes", "require_memory", "require_grid_memory"]
 

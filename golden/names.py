@@ -23,7 +23,7 @@ from __future__ import annotations
 import keyword
 from collections.abc import Sequence
 
-from golden.errors import SpecError
+from octofuzz.golden.errors import SpecError
 
 __all__ = [
     "NO_RULE_FIRED",

@@ -15,8 +15,7 @@ import dataclasses
 import math
 
 import numpy as np
-
-from golden.spec import FisSpec, FuzzySet
+from octofuzz.golden.spec import FisSpec, FuzzySet
 
 __all__ = [
     "TABLE4_INPUT",
@@ -198,7 +197,7 @@ def rms_to_table4(spec: FisSpec) -> float:
 
 def table4_rows(spec: FisSpec) -> list[tuple[str, float, float]]:
     """``(output, paper rpm, engine rpm)`` at Table 4's input, in the spec's output order."""
-    from golden.reference import infer
+    from octofuzz.golden.reference import infer
 
     result = infer(spec, np.array([TABLE4_INPUT]))
     return [

@@ -5,13 +5,13 @@
 units) in float64 and returns an :class:`InferenceResult`.
 
 1. Inputs outside ``[lo, hi]`` are clipped to it and flagged (``input_saturated``).
-2. Fuzzify: membership of each input in each of its sets (:mod:`golden.membership`).
+2. Fuzzify: membership of each input in each of its sets (:mod:`octofuzz.golden.membership`).
 3. Firing strength of each rule: ``and`` (min | prod) over its antecedents
    (a ``-`` cell is skipped).
 4. Per output, implication (min | prod) of each rule's strength with its
    consequent set sampled at ``resolution`` points of the output range, then
    aggregation (max | sum) over the rules that conclude on that output.
-5. Defuzzify (:mod:`golden.defuzz`; centroid, bisector, mom, som, lom).
+5. Defuzzify (:mod:`octofuzz.golden.defuzz`; centroid, bisector, mom, som, lom).
 
 If an output's aggregated set is empty (no rule with a consequent for it fired),
 that output is the midpoint of its range and ``no_rule_fired`` is set for the
@@ -21,7 +21,7 @@ flag means exactly "no rule fired".
 Two evaluation paths give the same numbers (to float rounding): the plain
 *dense* one (sample every implied set of every rule, chunk by chunk) and, for
 centroid with min implication or with sum aggregation, the *fast* one of
-:mod:`golden.fast_centroid` (prefix sums, no per-row sampling). ``method``
+:mod:`octofuzz.golden.fast_centroid` (prefix sums, no per-row sampling). ``method``
 selects one; ``"auto"`` takes the fast one where it applies.
 """
 
@@ -31,12 +31,11 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-
-from golden.defuzz import DEFUZZERS, centroid_weights, empty_rows
-from golden.fast_centroid import OutputPlan, plan_output
-from golden.membership import grid_memberships, membership, output_grid
-from golden.names import NO_RULE_FIRED, saturated_name
-from golden.spec import FisSpec
+from octofuzz.golden.defuzz import DEFUZZERS, centroid_weights, empty_rows
+from octofuzz.golden.fast_centroid import OutputPlan, plan_output
+from octofuzz.golden.membership import grid_memberships, membership, output_grid
+from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
+from octofuzz.golden.spec import FisSpec
 
 __all__ = [
     "InferenceResult",
@@ -145,8 +144,8 @@ def aggregate_dense(spec: FisSpec, strengths: np.ndarray, j: int) -> np.ndarray:
 
 
 def fast_path_applies(spec: FisSpec) -> bool:
-    """True if :mod:`golden.fast_centroid` covers the spec (centroid, and min implication or
-    sum aggregation, and not too many overlapping output sets)."""
+    """True if :mod:`octofuzz.golden.fast_centroid` covers the spec (centroid, and min implication
+    or sum aggregation, and not too many overlapping output sets)."""
     if spec.defuzz != "centroid":
         return False
     if spec.implication == "prod" and spec.aggregation == "max":
@@ -248,8 +247,8 @@ def infer(spec: FisSpec, x, *, method: str = "auto") -> InferenceResult:
 
 def evaluate_reference(spec: FisSpec, x, *, method: str = "auto") -> dict[str, np.ndarray]:
     """CSV columns of the float reference at ``x``: output names (float64), then
-    ``<input>_saturated`` and ``no_rule_fired`` (0/1 int64), like ``golden.fixed.evaluate_fixed``
-    without the ``_raw`` columns."""
+    ``<input>_saturated`` and ``no_rule_fired`` (0/1 int64), like
+    ``octofuzz.golden.fixed.evaluate_fixed`` without the ``_raw`` columns."""
     result = infer(spec, x, method=method)
     cols: dict[str, np.ndarray] = {}
     for j, name in enumerate(spec.output_names):

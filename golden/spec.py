@@ -3,7 +3,7 @@
 
 This is the contract every stage reads (float reference, fixed-point model,
 RTL generator, reports). Loading and validation of TOML and MATLAB ``.fis``
-files live in :mod:`golden.spec_loader`; this module only defines the
+files live in :mod:`octofuzz.golden.spec_loader`; this module only defines the
 immutable objects they produce.
 """
 

@@ -3,7 +3,7 @@
 
 ``load_spec(path_or_name)`` accepts a file path or the name of a built-in spec
 (``paper`` = ``golden/specs/paper.toml``). Every problem is reported as a
-:class:`golden.errors.SpecError` with one line ``FILE: FIELD: reason``, where
+:class:`octofuzz.golden.errors.SpecError` with one line ``FILE: FIELD: reason``, where
 FIELD is a TOML path such as ``inputs[0].sets.NS`` or ``rules.rows[12][3]``
 (indices count from 0, like TOML arrays).
 """
@@ -17,9 +17,9 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from golden.errors import SpecError, shown_key
-from golden.names import check_variable_names
-from golden.spec import (
+from octofuzz.golden.errors import SpecError, shown_key
+from octofuzz.golden.names import check_variable_names
+from octofuzz.golden.spec import (
     AGGREGATION_METHODS,
     AND_METHODS,
     DEFUZZ_METHODS,
@@ -98,7 +98,7 @@ def load_spec(path_or_name: str | Path) -> FisSpec:
         raise SpecError(f"{label}: spec: cannot read: {exc.strerror or exc}") from None
     sha = hashlib.sha256(data).hexdigest()
     if path.suffix.lower() == ".fis":
-        from golden.fis_matlab import parse_fis  # local import: only .fis users need it
+        from octofuzz.golden.fis_matlab import parse_fis  # local import: only .fis users need it
 
         return parse_fis(data, label=label, source=source, source_sha256=sha)
     try:
@@ -425,7 +425,7 @@ def spec_from_mapping(
 
 def validate_spec(spec: FisSpec, *, label: str = "<spec>") -> FisSpec:
     """Re-validate a :class:`FisSpec` built in code (e.g. from ``.fis``) through its TOML form."""
-    from golden.spec_toml import spec_to_mapping
+    from octofuzz.golden.spec_toml import spec_to_mapping
 
     checked = spec_from_mapping(
         spec_to_mapping(spec), label=label, source=spec.source, source_sha256=spec.source_sha256

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""Write a :class:`golden.spec.FisSpec` back as spec TOML (the format of ``docs/spec-format.md``).
+"""Write a :class:`octofuzz.golden.spec.FisSpec` back as spec TOML (the format of
+``docs/spec-format.md``).
 
 Used by ``octofuzz spec convert`` (MATLAB ``.fis`` -> TOML). The text is laid
 out by hand (one rule per line, aligned cells) so it stays readable and diffs
@@ -10,7 +11,7 @@ from __future__ import annotations
 
 import json
 
-from golden.spec import FisSpec, Variable
+from octofuzz.golden.spec import FisSpec, Variable
 
 __all__ = ["spec_to_mapping", "dumps_spec"]
 

@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: MIT
-"""AXI4-Lite bus tops of stream cores: :class:`hw.axil_regfile.AxiLiteRegisterFile` + a core.
+"""AXI4-Lite bus tops of stream cores: :class:`octofuzz.hw.axil_regfile.AxiLiteRegisterFile` + a
+core.
 
 :class:`AxiLiteStreamTop` runs one input at a time through any valid/ready core;
 :class:`AxiLiteFuzzy` binds it to a fuzzy core (emitted as ``<core>_axil_regs.sv``),
-:class:`hw.hopfield_axil.AxiLiteHopfield` to the Hopfield core. A bus top has the ports of
-:class:`hw.axil_regfile.AxiLiteSignature`: ``aclk``, ``aresetn`` (active low, synchronous),
+:class:`octofuzz.hw.hopfield_axil.AxiLiteHopfield` to the Hopfield core. A bus top has the ports of
+:class:`octofuzz.hw.axil_regfile.AxiLiteSignature`: ``aclk``, ``aresetn`` (active low, synchronous),
 the flat ``s_axi_*`` slave channels (32-bit data, 12-bit byte address) and ``irq``. The bus
 protocol, the word-address decode, the reset behaviour and the access types are those of the
 register file; this module only connects the core to the register file's field ports:
@@ -24,8 +25,7 @@ from __future__ import annotations
 
 from amaranth.hdl import Module, ResetInserter, Signal, Value
 from amaranth.lib import wiring
-
-from hw.axil_regfile import (
+from octofuzz.hw.axil_regfile import (
     BUS_WAIVERS,
     AxiLiteRegisterFile,
     AxiLiteSignature,
@@ -33,7 +33,7 @@ from hw.axil_regfile import (
     field_port,
     forward_bus,
 )
-from hw.regmap import RegisterMap
+from octofuzz.hw.regmap import RegisterMap
 
 __all__ = [
     "ADDR_BITS",
@@ -76,7 +76,7 @@ class AxiLiteStreamTop(wiring.Component):
         ro fields that capture a core output at the output handshake (a signed core signal
         is sign-extended to the field width).
     plant : frozenset[str]
-        Test hook handed to the register file (:data:`hw.axil_regfile.PLANTS`).
+        Test hook handed to the register file (:data:`octofuzz.hw.axil_regfile.PLANTS`).
     """
 
     def __init__(self, *, core, regmap: RegisterMap, handshake, inputs, results, plant=frozenset()):
@@ -141,11 +141,11 @@ class AxiLiteStreamTop(wiring.Component):
 
 
 class AxiLiteFuzzy(AxiLiteStreamTop):
-    """Fuzzy core behind the register file of :func:`hw.regmap.fuzzy_register_map`.
+    """Fuzzy core behind the register file of :func:`octofuzz.hw.regmap.fuzzy_register_map`.
 
     ``core``: any component with the fuzzy stream ports ``s_valid``/``s_ready``/``s_<input>``,
     ``m_valid``/``m_ready``/``m_<output>``/``m_<input>_saturated``/``m_no_rule_fired`` and
-    ``constants`` (:class:`golden.fixed.FixedConstants`); ``plant`` as the register file's.
+    ``constants`` (:class:`octofuzz.golden.fixed.FixedConstants`); ``plant`` as the register file's.
     """
 
     def __init__(self, *, core, regmap: RegisterMap, plant: frozenset[str] = frozenset()):
@@ -173,10 +173,11 @@ class AxiLiteFuzzy(AxiLiteStreamTop):
 
 
 def axil_top_groups(*, addr_bits: int = ADDR_BITS, extra=()) -> list:
-    """Interface groups of an AXI4-Lite bus top (:func:`hw.verilog_top.render_verilog_top`):
-    ``aclk`` (ASSOCIATED_BUSIF S_AXI, ASSOCIATED_RESET aresetn), ``aresetn`` (active low),
-    ``S_AXI``, ``irq`` (level high), then ``extra`` groups."""
-    from hw.verilog_top import Clock, Interrupt, Pin, Reset, axil_slave
+    """Interface groups of an AXI4-Lite bus top
+    (:func:`octofuzz.hw.verilog_top.render_verilog_top`): ``aclk`` (ASSOCIATED_BUSIF S_AXI,
+    ASSOCIATED_RESET aresetn), ``aresetn`` (active low), ``S_AXI``, ``irq`` (level high), then
+    ``extra`` groups."""
+    from octofuzz.hw.verilog_top import Clock, Interrupt, Pin, Reset, axil_slave
 
     return [
         Clock(Pin("aclk", "input"), busifs=("S_AXI",), reset="aresetn"),
@@ -189,7 +190,7 @@ def axil_top_groups(*, addr_bits: int = ADDR_BITS, extra=()) -> list:
 
 def render_axil_top(*, top: str, inner: str, addr_bits: int = ADDR_BITS, extra=()) -> str:
     """The Verilog-2001 Vivado top ``top`` around the emitted bus module ``inner``."""
-    from hw.verilog_top import render_verilog_top
+    from octofuzz.hw.verilog_top import render_verilog_top
 
     return render_verilog_top(
         top=top,

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""One AXI4-Lite slave register file, generated from a :class:`hw.regmap.RegisterMap`.
+"""One AXI4-Lite slave register file, generated from a :class:`octofuzz.hw.regmap.RegisterMap`.
 
 Every bus-facing core (both fuzzy architectures, the Hopfield core, the self-test) puts this
 component in front of its logic; what a register does comes from the access type of each of
@@ -56,8 +56,7 @@ from functools import reduce
 from amaranth.hdl import Cat, ClockDomain, Const, Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
-
-from hw.regmap import Field, Register, RegisterMap
+from octofuzz.hw.regmap import Field, Register, RegisterMap
 
 __all__ = [
     "AXI_CHANNELS",
@@ -93,7 +92,8 @@ AXI_CHANNELS = (
     ("rready", "in", 1),
 )
 
-#: Verilator waivers of a module holding the register file (:func:`hw.checks.write_waivers`).
+#: Verilator waivers of a module holding the register file
+# (:func:`octofuzz.hw.checks.write_waivers`).
 BUS_WAIVERS = tuple(
     (
         "UNUSEDSIGNAL",

@@ -2,7 +2,8 @@
 """AXI4-Stream top of a fuzzy core (either architecture), for an AXI DMA or any stream source.
 
 :class:`AxiStreamFuzzy` (emitted as ``<core>_axis_core.sv``) wraps a stream core from
-:func:`hw.build.make_fuzzy_core` between two :class:`hw.skid.SkidBuffer` register slices:
+:func:`octofuzz.hw.build.make_fuzzy_core` between two :class:`octofuzz.hw.skid.SkidBuffer` register
+slices:
 
     s_axis ─► skid ─► core (wavg: 1 / clock; centroid: 1 / II) ─► skid ─► m_axis
                  └─ tlast ─► FIFO (one entry per inference in flight) ─┘
@@ -41,8 +42,7 @@ from amaranth.hdl import Cat, ClockDomain, Const, Module, ResetInserter, Value
 from amaranth.lib import data, wiring
 from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.wiring import In, Out
-
-from hw.skid import SkidBuffer
+from octofuzz.hw.skid import SkidBuffer
 
 __all__ = ["StreamField", "StreamPacking", "stream_packing", "AxiStreamFuzzy", "render_axis_top"]
 
@@ -146,8 +146,8 @@ class AxiStreamFuzzy(wiring.Component):
 
     Ports (flat, AXI names): ``aclk``, ``aresetn`` (active low, synchronous to ``aclk``),
     ``s_axis_tdata`` / ``tvalid`` / ``tready`` / ``tlast`` in, ``m_axis_tdata`` / ``tvalid`` /
-    ``tready`` / ``tlast`` out. Like the AXI4-Lite tops (:mod:`hw.axil_regfile`), the module
-    clocks a reset-less ``sync`` domain from ``aclk`` and resets everything from ``aresetn``
+    ``tready`` / ``tlast`` out. Like the AXI4-Lite tops (:mod:`octofuzz.hw.axil_regfile`), the
+    module clocks a reset-less ``sync`` domain from ``aclk`` and resets everything from ``aresetn``
     explicitly, so its ports are exactly these and the Vivado top has no logic.
     """
 
@@ -235,7 +235,7 @@ def render_axis_top(*, top: str, inner: str, packing: StreamPacking) -> str:
     """The Verilog-2001 Vivado top ``top`` (no logic) around the emitted stream block ``inner``:
     ``aclk`` (ASSOCIATED_BUSIF S_AXIS:M_AXIS, ASSOCIATED_RESET aresetn), ``aresetn`` (active
     low), ``S_AXIS`` (slave) and ``M_AXIS`` (master) with TDATA, TVALID, TREADY, TLAST."""
-    from hw.verilog_top import AxisPort, Clock, Pin, Reset, render_verilog_top
+    from octofuzz.hw.verilog_top import AxisPort, Clock, Pin, Reset, render_verilog_top
 
     def stream(bus, prefix, role, width):
         forward, back = ("input", "output") if role == "slave" else ("output", "input")

@@ -3,7 +3,7 @@
 
 Used by ``octofuzz rtl`` and ``octofuzz synth``. Per fixed config: the stream core
 ``octofuzz_<config>.sv``, its AXI4-Lite register block ``octofuzz_<config>_axil_regs.sv`` and
-the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`hw.verilog_top`), its
+the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`octofuzz.hw.verilog_top`), its
 AXI4-Stream block ``octofuzz_<config>_axis_core.sv`` and top ``octofuzz_<config>_axis.v``;
 per Hopfield spec its core, its bus module and top (same names); per
 ``--mexhat WIDTHxHEIGHT`` the Mexican-hat video core ``octofuzz_mexhat_<W>x<H>.sv`` and its
@@ -19,8 +19,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from golden.errors import UserError
-from golden.names import clean_identifier
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.names import clean_identifier
 
 __all__ = [
     "CoreBuild",
@@ -66,10 +66,10 @@ def _module_name(text: str) -> str:
 def make_fuzzy_core(constants):
     """The stream core for ``constants.architecture``."""
     if constants.architecture == "wavg":
-        from hw.fuzzy_wavg import FuzzyWavgCore
+        from octofuzz.hw.fuzzy_wavg import FuzzyWavgCore
 
         return FuzzyWavgCore(constants=constants)
-    from hw.fuzzy_centroid import FuzzyCentroidCore
+    from octofuzz.hw.fuzzy_centroid import FuzzyCentroidCore
 
     return FuzzyCentroidCore(constants=constants)
 
@@ -95,17 +95,19 @@ def core_ports(component) -> list[dict]:
 
 def _load_hopfield(hspec_arg: str):
     try:
-        from golden.hopfield_spec import load_hopfield_spec
+        from octofuzz.golden.hopfield_spec import load_hopfield_spec
     except ImportError as exc:
         raise UserError(
-            f"--hopfield {hspec_arg}: golden.hopfield_spec is not available ({exc})"
+            f"--hopfield {hspec_arg}: octofuzz.golden.hopfield_spec is not available ({exc})"
         ) from None
     try:
-        import hw.hopfield as hw_hopfield
+        import octofuzz.hw.hopfield as hw_hopfield
     except ImportError as exc:
-        raise UserError(f"--hopfield {hspec_arg}: hw.hopfield is not available ({exc})") from None
+        raise UserError(
+            f"--hopfield {hspec_arg}: octofuzz.hw.hopfield is not available ({exc})"
+        ) from None
     if not hasattr(hw_hopfield, "build_hopfield_core"):
-        raise UserError(f"--hopfield {hspec_arg}: hw.hopfield has no build_hopfield_core")
+        raise UserError(f"--hopfield {hspec_arg}: octofuzz.hw.hopfield has no build_hopfield_core")
     spec = load_hopfield_spec(hspec_arg)
     core = hw_hopfield.build_hopfield_core(spec)
     if hasattr(hw_hopfield, "core_name"):
@@ -117,7 +119,7 @@ def _load_hopfield(hspec_arg: str):
 
 def parse_frame_size(text: str) -> tuple[int, int]:
     """``"640x360"`` -> (640, 360), checked against the Mexican-hat core's limits."""
-    from hw.mexhat import MAX_HEIGHT, MAX_WIDTH
+    from octofuzz.hw.mexhat import MAX_HEIGHT, MAX_WIDTH
 
     m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
     if not m:
@@ -140,15 +142,15 @@ def build_rtl(
     mexhat_args: list[str] = (),
 ) -> RtlBuild:
     """Emit all RTL for the spec and configs into ``out_dir`` (see the module docstring)."""
-    from golden.atomic_write import write_text_atomic
-    from golden.fixed import build_constants, load_fixed_config
-    from golden.spec_loader import load_spec
-    from hw import checks
-    from hw.axil import STREAM_TOP_WAIVERS, AxiLiteFuzzy, render_axil_top
-    from hw.axil_regfile import BUS_WAIVERS
-    from hw.axis import AxiStreamFuzzy, render_axis_top
-    from hw.emit import emit_sv, write_manifest
-    from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
+    from octofuzz.golden.atomic_write import write_text_atomic
+    from octofuzz.golden.fixed import build_constants, load_fixed_config
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.hw import checks
+    from octofuzz.hw.axil import STREAM_TOP_WAIVERS, AxiLiteFuzzy, render_axil_top
+    from octofuzz.hw.axil_regfile import BUS_WAIVERS
+    from octofuzz.hw.axis import AxiStreamFuzzy, render_axis_top
+    from octofuzz.hw.emit import emit_sv, write_manifest
+    from octofuzz.hw.regmap import fuzzy_register_map, render_c_header, render_markdown
 
     out_dir = Path(out_dir)
     # ---- load and validate everything first (frame sizes before any core is built)
@@ -178,8 +180,8 @@ def build_rtl(
         hopfield.append((arg, hspec, core, name))
     mexhat = []
     if mexhat_args:
-        from golden.vision.mexhat_fixed import mexhat_constants
-        from hw.mexhat import MexhatCore
+        from octofuzz.golden.mexhat_fixed import mexhat_constants
+        from octofuzz.hw.mexhat import MexhatCore
 
         constants = mexhat_constants()
         for arg, (width, height) in zip(mexhat_args, sizes, strict=True):
@@ -242,8 +244,8 @@ def build_rtl(
             )
         )
     for _arg, hspec, core, name in hopfield:
-        from hw.hopfield import build_hopfield_core
-        from hw.hopfield_axil import AxiLiteHopfield, hopfield_register_map
+        from octofuzz.hw.hopfield import build_hopfield_core
+        from octofuzz.hw.hopfield_axil import AxiLiteHopfield, hopfield_register_map
 
         sv = emit_sv(core, name=name, out_dir=out_dir)
         files += [sv, checks.write_waivers(sv)]
@@ -275,7 +277,7 @@ def build_rtl(
             )
         )
     for _arg, core, name in mexhat:
-        from hw.mexhat import render_axis_video_top
+        from octofuzz.hw.mexhat import render_axis_video_top
 
         sv = emit_sv(core, name=name, out_dir=out_dir)
         top = write_text_atomic(

@@ -113,7 +113,7 @@ VLT_WAIVERS: tuple[tuple[str, str | None, str], ...] = (
 def write_waivers(sv_path, *, extra=()) -> Path:
     """Write the Verilator configuration ``NAME.vlt`` beside ``NAME.sv``: :data:`VLT_WAIVERS`
     plus ``extra`` (same ``(rule, match, reason)`` triples), each with its reason."""
-    from golden.atomic_write import write_text_atomic
+    from octofuzz.golden.atomic_write import write_text_atomic
 
     sv_path = Path(sv_path)
     lines = [

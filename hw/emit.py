@@ -16,7 +16,7 @@ wires (which would be Verilator UNUSEDSIGNAL warnings).
 What is SystemVerilog about the result: it is Verilog-2005 text (which is a
 subset of IEEE 1800-2017) checked to compile as SystemVerilog: no port is
 named with an SV keyword (refused here), internal names that collide with
-one are escaped by Yosys (``\\logic``), and :mod:`hw.checks` compiles every
+one are escaped by Yosys (``\\logic``), and :mod:`octofuzz.hw.checks` compiles every
 file with pyslang (SV-2017) and Verilator.
 """
 
@@ -33,9 +33,8 @@ from pathlib import Path
 from amaranth.back import rtlil
 from amaranth.hdl import _ast, _ir
 from amaranth.lib import wiring
-
-from golden.atomic_write import write_text_atomic
-from golden.names import SV_KEYWORDS
+from octofuzz.golden.atomic_write import write_text_atomic
+from octofuzz.golden.names import SV_KEYWORDS
 
 __all__ = [
     "SV_KEYWORDS",

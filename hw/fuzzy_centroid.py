@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """Folded ``centroid`` fuzzy controller core (discretised Mamdani, docs/fixed-point.md C6'-C12).
 
-Structure, all from :class:`golden.fixed.FixedConstants`:
+Structure, all from :class:`octofuzz.golden.fixed.FixedConstants`:
 
     front end (folded, :class:`FrontEndPlan`): ROM (BRAM, output register held) -> one step
         per clock: the step's rule strength(s) (memberships muxed from the held ROM words,
@@ -32,9 +32,8 @@ from __future__ import annotations
 
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, signed, unsigned
 from amaranth.lib import memory, wiring
-
-from hw.divider import RoundBitDivider
-from hw.fuzzy_common import (
+from octofuzz.hw.divider import RoundBitDivider
+from octofuzz.hw.fuzzy_common import (
     check_supported,
     clamp_output,
     max_value,
@@ -45,7 +44,7 @@ from hw.fuzzy_common import (
     stream_signature,
     strength_groups,
 )
-from hw.pipeline import Pipeline, Staged, discard
+from octofuzz.hw.pipeline import Pipeline, Staged, discard
 
 __all__ = ["CentroidPlan", "FrontEndPlan", "FuzzyCentroidCore", "FE_LEAD"]
 
@@ -59,7 +58,7 @@ class FrontEndPlan:
 
     ``steps`` clocks per inference, ``slots`` rule strengths per clock.
 
-    * ``sparse`` (:func:`hw.fuzzy_common.sparse_windows` applies, e.g. the paper): one set
+    * ``sparse`` (:func:`octofuzz.hw.fuzzy_common.sparse_windows` applies, e.g. the paper): one set
       combination of the active windows per step (``slots = 1``, ``steps`` = combinations);
       its rule and that rule's groups come from a table ROM addressed by (step, first sets).
       A rule outside the windows has a zero membership, so ``w_r = 0`` adds nothing to a max.
@@ -242,11 +241,12 @@ class CentroidPlan:
 
 
 class FuzzyCentroidCore(wiring.Component):
-    """``centroid`` core for one spec + fixed config (``constants`` from golden.fixed).
+    """``centroid`` core for one spec + fixed config (``constants`` from octofuzz.golden.fixed).
 
-    Ports as :class:`hw.fuzzy_wavg.FuzzyWavgCore` (:func:`hw.fuzzy_common.stream_signature`).
-    ``latency``: clocks from an accepted input to its ``m_valid`` on an idle core;
-    ``ii``: clocks between accepted inputs in a full stream without backpressure.
+    Ports as :class:`octofuzz.hw.fuzzy_wavg.FuzzyWavgCore`
+    (:func:`octofuzz.hw.fuzzy_common.stream_signature`). ``latency``: clocks from an accepted input
+    to its ``m_valid`` on an idle core; ``ii``: clocks between accepted inputs in a full stream
+    without backpressure.
     """
 
     def __init__(self, *, constants):

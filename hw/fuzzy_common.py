@@ -10,7 +10,7 @@
 * :func:`strength_groups` — the distinct rule sets ``rules_for(o, s)`` (each becomes ONE
   sum or max tree shared by every output/set that uses it).
 
-Every number comes from :class:`golden.fixed.FixedConstants`; nothing is recomputed here.
+Every number comes from :class:`octofuzz.golden.fixed.FixedConstants`; nothing is recomputed here.
 """
 
 from __future__ import annotations
@@ -19,10 +19,9 @@ import numpy as np
 from amaranth.hdl import Const, Module, Mux, Value, signed, unsigned
 from amaranth.lib import data, memory
 from amaranth.lib.wiring import In, Out, Signature
-
-from golden.errors import ConfigError
-from golden.qformat import QFormat
-from hw.pipeline import Pipeline, Staged
+from octofuzz.golden.errors import ConfigError
+from octofuzz.golden.qformat import QFormat
+from octofuzz.hw.pipeline import Pipeline, Staged
 
 __all__ = [
     "ROM_STAGE",

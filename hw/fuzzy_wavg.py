@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Fully pipelined ``wavg`` fuzzy controller core: one inference accepted per clock.
 
-Implements docs/fixed-point.md steps 1-5 and W6-W9 from :class:`golden.fixed.FixedConstants`.
-Structure (all widths and tables from the constants):
+Implements docs/fixed-point.md steps 1-5 and W6-W9 from
+:class:`octofuzz.golden.fixed.FixedConstants`. Structure (all widths and tables from the constants):
 
     ROM (BRAM, 1 clk) -> min per rule -> adder trees (den, one sum per distinct rule group)
     -> constant multiplies (DSP48) -> signed sum per distinct numerator -> |num|
@@ -14,8 +14,8 @@ share one sum; equal ``(group, |centroid|)`` products share one multiplier; outp
 per-rule coefficient vectors are equal or opposite (``dW3R = -dW1R`` in the paper) share one
 numerator and one divider, the sign being applied per output before its clamp.
 
-Handshake: the last stage feeds a :class:`hw.skid.SkidBuffer` whose registered ``i.ready`` is
-the pipeline enable ``en`` (every stage advances at once, ``s_ready = en``): ``en`` is one
+Handshake: the last stage feeds a :class:`octofuzz.hw.skid.SkidBuffer` whose registered ``i.ready``
+is the pipeline enable ``en`` (every stage advances at once, ``s_ready = en``): ``en`` is one
 flip-flop driving the clock enables of the whole datapath (no logic between ``m_ready`` and
 them, so a consumer's ready never lands on that high fan-out net), and ``m_valid``, ``m_*``
 and ``s_ready`` are registers (no combinational path from ``m_ready`` to ``s_ready`` or
@@ -27,9 +27,8 @@ from __future__ import annotations
 
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
-
-from hw.divider import divide_pipelined
-from hw.fuzzy_common import (
+from octofuzz.hw.divider import divide_pipelined
+from octofuzz.hw.fuzzy_common import (
     build_front_end,
     build_sparse_front_end,
     check_supported,
@@ -39,8 +38,8 @@ from hw.fuzzy_common import (
     stream_signature,
     strength_groups,
 )
-from hw.pipeline import Pipeline, Staged, discard, share_pair_sums
-from hw.skid import SkidBuffer
+from octofuzz.hw.pipeline import Pipeline, Staged, discard, share_pair_sums
+from octofuzz.hw.skid import SkidBuffer
 
 __all__ = ["WavgPlan", "FuzzyWavgCore"]
 
@@ -134,9 +133,9 @@ def _signed_tree(p: Pipeline, terms: list[tuple[Staged, int]], *, name: str):
 
 
 class FuzzyWavgCore(wiring.Component):
-    """``wavg`` core for one spec + fixed config (``constants`` from golden.fixed).
+    """``wavg`` core for one spec + fixed config (``constants`` from octofuzz.golden.fixed).
 
-    Ports (see :func:`hw.fuzzy_common.stream_signature`): ``s_valid``, ``s_ready``,
+    Ports (see :func:`octofuzz.hw.fuzzy_common.stream_signature`): ``s_valid``, ``s_ready``,
     ``s_<input>`` (input format); ``m_valid``, ``m_ready``, ``m_<output>`` (output format),
     ``m_<input>_saturated``, ``m_no_rule_fired``. ``latency`` = clocks from an accepted
     input to its ``m_valid`` when never stalled; ``ii = 1``.

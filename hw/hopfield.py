@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: MIT
 """Hopfield decision core: ternary vector in, recalled state and repaint decision out.
 
-Generated from a :class:`golden.hopfield_spec.HopfieldSpec`; the integer weights
-come from :func:`golden.hopfield.hopfield_weights` (equation 6) and are folded into
+Generated from a :class:`octofuzz.golden.hopfield_spec.HopfieldSpec`; the integer weights
+come from :func:`octofuzz.golden.hopfield.hopfield_weights` (equation 6) and are folded into
 the logic as constants (each product ``W_ij * s_j`` is a 3-way mux: ``+W_ij``, 0,
 ``-W_ij``, so no multiplier is inferred). The core implements exactly the integer
-model :func:`golden.hopfield.recall_batch_raw`.
+model :func:`octofuzz.golden.hopfield.recall_batch_raw`.
 
 Streams (valid/ready, AXI-Stream semantics; ``o.valid`` and ``i.ready`` are decoded
 from registers only, no combinational path from ``o.ready``):
@@ -31,10 +31,9 @@ from __future__ import annotations
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, signed, unsigned
 from amaranth.lib import data, stream, wiring
 from amaranth.lib.wiring import In, Out
-
-from golden.hopfield import TERNARY_CODE, hopfield_weights
-from golden.hopfield_spec import HopfieldSpec
-from golden.names import clean_identifier
+from octofuzz.golden.hopfield import TERNARY_CODE, hopfield_weights
+from octofuzz.golden.hopfield_spec import HopfieldSpec
+from octofuzz.golden.names import clean_identifier
 
 __all__ = ["HopfieldCore", "build_hopfield_core", "core_layouts", "core_name"]
 

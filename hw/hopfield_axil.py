@@ -1,20 +1,20 @@
 # SPDX-License-Identifier: MIT
-"""AXI4-Lite bus top of the Hopfield core (:class:`hw.hopfield.HopfieldCore`).
+"""AXI4-Lite bus top of the Hopfield core (:class:`octofuzz.hw.hopfield.HopfieldCore`).
 
 :func:`hopfield_register_map` describes the registers (one ``IN_*`` per input payload field,
 one ``OUT_*`` per output payload field, in the order of the core's layouts);
-:class:`AxiLiteHopfield` is :class:`hw.axil.AxiLiteStreamTop` bound to the core's ``i``/``o``
-streams: write ``IN_VECTOR`` (2 bits per neuron, :mod:`hw.hopfield`) and ``IN_MODE``, write
-CTRL.START, wait for STATUS.DONE (or ``irq`` with CTRL.IRQ_EN), read the ``OUT_*`` words.
-The recall takes I + 1 clocks (synchronous mode) or I * N + 1 (asynchronous), I = iterations
-run (``OUT_ITERATIONS``), so there is no constant LATENCY register.
+:class:`AxiLiteHopfield` is :class:`octofuzz.hw.axil.AxiLiteStreamTop` bound to the core's
+``i``/``o`` streams: write ``IN_VECTOR`` (2 bits per neuron, :mod:`octofuzz.hw.hopfield`) and
+``IN_MODE``, write CTRL.START, wait for STATUS.DONE (or ``irq`` with CTRL.IRQ_EN), read the
+``OUT_*`` words. The recall takes I + 1 clocks (synchronous mode) or I * N + 1 (asynchronous), I =
+iterations run (``OUT_ITERATIONS``), so there is no constant LATENCY register.
 """
 
 from __future__ import annotations
 
-from golden.hopfield_spec import HopfieldSpec
-from hw.axil import AxiLiteStreamTop
-from hw.regmap import (
+from octofuzz.golden.hopfield_spec import HopfieldSpec
+from octofuzz.hw.axil import AxiLiteStreamTop
+from octofuzz.hw.regmap import (
     Field,
     Register,
     RegisterMap,
@@ -101,7 +101,7 @@ def hopfield_register_map(
 
 
 class AxiLiteHopfield(AxiLiteStreamTop):
-    """:class:`hw.hopfield.HopfieldCore` behind the register file of
+    """:class:`octofuzz.hw.hopfield.HopfieldCore` behind the register file of
     :func:`hopfield_register_map` (``plant`` as the register file's)."""
 
     def __init__(self, *, core, regmap: RegisterMap, plant: frozenset[str] = frozenset()):

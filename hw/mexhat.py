@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: MIT
 """Mexican-hat video filter core: u8 pixels in, integer magnitude out, one pixel per clock.
 
-Implements exactly :func:`golden.vision.mexhat_fixed.mexhat_fixed_raw` (docs/vision.md,
+Implements exactly :func:`octofuzz.golden.mexhat_fixed.mexhat_fixed_raw` (docs/vision.md,
 "Integer Mexican hat"): per scale the scale-normalised LoG as a sum of two separable
 products, ``b(x) a(y) + a(x) b(y)`` (``a`` Gaussian, ``b = -sigma^2 g2``), the sum of the
 squared responses and its integer square root. Every constant comes from
-:class:`~golden.vision.mexhat_fixed.MexhatConstants`.
+:class:`~octofuzz.golden.mexhat_fixed.MexhatConstants`.
 
 Structure (``half`` = largest kernel half-width, 24 for sigma 6):
 
@@ -46,8 +46,7 @@ from __future__ import annotations
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, signed, unsigned
 from amaranth.lib import data, fifo, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
-
-from golden.vision.mexhat_fixed import MexhatConstants
+from octofuzz.golden.mexhat_fixed import MexhatConstants
 
 __all__ = ["MexhatCore", "core_layouts", "render_axis_video_top", "MAX_WIDTH", "MAX_HEIGHT"]
 
@@ -75,7 +74,7 @@ class MexhatCore(wiring.Component):
     Parameters
     ----------
     constants : MexhatConstants
-        Kernels, shifts and widths (:func:`golden.vision.mexhat_fixed.mexhat_constants`).
+        Kernels, shifts and widths (:func:`octofuzz.golden.mexhat_fixed.mexhat_constants`).
     width, height : int
         Frame size in pixels (2..3840 columns, 1..4096 rows).
     """

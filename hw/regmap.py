@@ -2,7 +2,7 @@
 """The AXI4-Lite register map of a fuzzy core, described ONCE and rendered three ways.
 
 :func:`fuzzy_register_map` builds the description (a :class:`RegisterMap`) from the core's
-constants; :mod:`hw.axil` builds the register block from it, :func:`render_c_header` writes
+constants; :mod:`octofuzz.hw.axil` builds the register block from it, :func:`render_c_header` writes
 ``octofuzz_regs.h`` and :func:`render_markdown` the table in the docs. Nothing is written
 twice by hand: offsets, masks, reset values and the ID value all come from here.
 """
@@ -14,8 +14,8 @@ import importlib.metadata
 import re
 from dataclasses import dataclass
 
-from golden.names import clean_identifier
-from golden.qformat import QFormat
+from octofuzz.golden.names import clean_identifier
+from octofuzz.golden.qformat import QFormat
 
 __all__ = [
     "ACCESS",

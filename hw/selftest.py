@@ -2,7 +2,7 @@
 """Self-test wrapper: replays an exported vector set from block RAM through a core.
 
 Two ROMs, initialised from the set's ``inputs.mem`` and ``expected.mem`` (read through
-:func:`golden.vectors.read_mem`, so the RTL holds exactly the words the files hold), feed
+:func:`octofuzz.golden.vectors.read_mem`, so the RTL holds exactly the words the files hold), feed
 the core's input stream at full rate and compare every output word with the expected one.
 The core is any stream core whose fields carry the vector layout's names: the fuzzy cores'
 flat ports (``s_valid``/``s_ready``/``s_<input>``, ``m_valid``/``m_ready``/``m_<field>``) or
@@ -25,27 +25,33 @@ from pathlib import Path
 from amaranth.hdl import Cat, Module, Mux, ResetInserter, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
 from amaranth.lib.wiring import In, Out
-
-from golden.atomic_write import write_text_atomic
-from golden.errors import InputDataError
-from golden.names import clean_identifier
-from golden.vectors import (
+from octofuzz.golden.atomic_write import write_text_atomic
+from octofuzz.golden.errors import InputDataError
+from octofuzz.golden.names import clean_identifier
+from octofuzz.golden.vectors import (
     MANIFEST,
     WordLayout,
     check_recorded_hashes,
     load_manifest,
     read_mem,
 )
-from hw.axil import STREAM_TOP_WAIVERS, render_axil_top
-from hw.axil_regfile import (
+from octofuzz.hw.axil import STREAM_TOP_WAIVERS, render_axil_top
+from octofuzz.hw.axil_regfile import (
     AxiLiteRegisterFile,
     AxiLiteSignature,
     axi_sync_domain,
     forward_bus,
 )
-from hw.checks import write_waivers
-from hw.emit import emit_sv
-from hw.regmap import Field, Register, RegisterMap, render_c_header, render_markdown, version_word
+from octofuzz.hw.checks import write_waivers
+from octofuzz.hw.emit import emit_sv
+from octofuzz.hw.regmap import (
+    Field,
+    Register,
+    RegisterMap,
+    render_c_header,
+    render_markdown,
+    version_word,
+)
 
 __all__ = [
     "NO_FAIL",
@@ -273,7 +279,8 @@ SELFTEST_MAGIC = 0x4F465354
 
 
 def selftest_register_map(vectors: LoadedVectors, *, core: str) -> RegisterMap:
-    """Registers of :class:`SelfTestAxiLite` (rendered by :mod:`hw.regmap` into C / Markdown)."""
+    """Registers of :class:`SelfTestAxiLite` (rendered by :mod:`octofuzz.hw.regmap` into C /
+    Markdown)."""
 
     def ro(name, offset, description, field_desc, value=None):
         return Register(name, offset, description, (Field(name, 0, 32, "ro", field_desc),), value)
@@ -357,8 +364,8 @@ def selftest_register_map(vectors: LoadedVectors, *, core: str) -> RegisterMap:
 
 
 class SelfTestAxiLite(wiring.Component):
-    """:class:`SelfTest` behind :class:`hw.axil_regfile.AxiLiteRegisterFile` (ports of
-    :class:`hw.axil_regfile.AxiLiteSignature`: ``aclk``, ``aresetn``, ``s_axi_*``, ``irq``)
+    """:class:`SelfTest` behind :class:`octofuzz.hw.axil_regfile.AxiLiteRegisterFile` (ports of
+    :class:`octofuzz.hw.axil_regfile.AxiLiteSignature`: ``aclk``, ``aresetn``, ``s_axi_*``, ``irq``)
     plus LED pins ``led_pass`` (done, 0 mismatches) and ``led_done``.
 
     Bus protocol, decode, reset and access types are those of the register file. ``irq`` is
@@ -412,8 +419,9 @@ class SelfTestAxiLite(wiring.Component):
 
 
 def render_selftest_top(*, top: str, inner: str) -> str:
-    """The Verilog-2001 Vivado top (:func:`hw.axil.render_axil_top`) plus the two LED pins."""
-    from hw.verilog_top import Pin, Wire
+    """The Verilog-2001 Vivado top (:func:`octofuzz.hw.axil.render_axil_top`) plus the two LED
+    pins."""
+    from octofuzz.hw.verilog_top import Pin, Wire
 
     return render_axil_top(
         top=top,
@@ -425,7 +433,7 @@ def render_selftest_top(*, top: str, inner: str) -> str:
     )
 
 
-#: Waivers of the self-test block on top of :data:`hw.checks.VLT_WAIVERS` (reason each).
+#: Waivers of the self-test block on top of :data:`octofuzz.hw.checks.VLT_WAIVERS` (reason each).
 SELFTEST_WAIVERS = STREAM_TOP_WAIVERS
 
 
@@ -450,16 +458,16 @@ def write_selftest_rtl(core, vectors: LoadedVectors, out_dir, *, name: str) -> d
 def selftest_for_set(vector_dir, out_dir, *, check_hashes: bool = True) -> dict[str, Path]:
     """Self-test RTL for the set in ``vector_dir`` around the core its spec (+ config)
     describes: module ``octofuzz_selftest_<set>`` (see :func:`write_selftest_rtl`)."""
-    from golden.vectors import load_sources
+    from octofuzz.golden.vectors import load_sources
 
     manifest, spec, config = load_sources(vector_dir, check_hashes=check_hashes)
     if manifest["kind"] == "fuzzy":
-        from golden.fixed import build_constants
-        from hw.build import make_fuzzy_core
+        from octofuzz.golden.fixed import build_constants
+        from octofuzz.hw.build import make_fuzzy_core
 
         core = make_fuzzy_core(build_constants(spec, config))
     else:
-        from hw.hopfield import build_hopfield_core
+        from octofuzz.hw.hopfield import build_hopfield_core
 
         core = build_hopfield_core(spec)
     vectors = load_vectors(vector_dir, check_hashes=check_hashes)

@@ -3,14 +3,14 @@
 
 :func:`synth_cores` maps each core (and optionally its AXI4-Lite wrapper) for 7-series and
 :func:`format_table` prints LUT, FF, DSP48E1, RAMB18/36, CARRY4, the longest path in logic
-levels and the ESTIMATED Fmax of :data:`hw.checks.DELAY_MODEL_NS` (Vivado is not used).
+levels and the ESTIMATED Fmax of :data:`octofuzz.hw.checks.DELAY_MODEL_NS` (Vivado is not used).
 """
 
 from __future__ import annotations
 
 from concurrent.futures import ThreadPoolExecutor
 
-from hw.checks import XC7Z020_LUTS, SynthReport, synth_xilinx
+from octofuzz.hw.checks import XC7Z020_LUTS, SynthReport, synth_xilinx
 
 __all__ = ["synth_cores", "format_table", "report_dict"]
 

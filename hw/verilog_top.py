@@ -131,8 +131,8 @@ class _Decl:
 
 
 def axil_slave(*, bus: str = "S_AXI", prefix: str = "s_axi", addr_width: int) -> AximmSlave:
-    """The AXI4-Lite slave of :data:`hw.axil_regfile.AXI_CHANNELS` as a pin group."""
-    from hw.axil_regfile import AXI_CHANNELS
+    """The AXI4-Lite slave of :data:`octofuzz.hw.axil_regfile.AXI_CHANNELS` as a pin group."""
+    from octofuzz.hw.axil_regfile import AXI_CHANNELS
 
     pins = []
     for name, direction, width in AXI_CHANNELS:

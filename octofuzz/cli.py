@@ -9,7 +9,7 @@ exit code.
 
 :func:`main` is the one error boundary around every command:
 
-- errors the user can fix (:class:`golden.errors.UserError`, :class:`OSError` with its
+- errors the user can fix (:class:`octofuzz.golden.errors.UserError`, :class:`OSError` with its
   path, :class:`MemoryError`, text that is not UTF-8) print one line
   ``octofuzz: error: <file or field>: <reason>`` and exit 2, as do argparse's own errors
   (:class:`octofuzz.options.Parser`);
@@ -29,7 +29,7 @@ import sys
 import traceback
 
 import octofuzz.commands
-from golden.errors import UserError
+from octofuzz.golden.errors import UserError
 from octofuzz.options import Parser
 
 __all__ = ["main", "build_parser", "EXIT_USER", "EXIT_INTERNAL", "EXIT_INTERRUPTED"]

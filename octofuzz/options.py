@@ -8,7 +8,7 @@ one line ``octofuzz: error: <option>: <reason>`` (exit 2, no usage block).
 Paths: an output *folder* may be missing (it is created) or an existing folder (a symlink to
 one is followed: the link stays, the folder it names is written); an output *file* may be a
 regular file (replaced atomically), a FIFO or a character device such as ``/dev/null``
-(streamed to, never replaced: see :mod:`golden.atomic_write`); anything else is refused.
+(streamed to, never replaced: see :mod:`octofuzz.golden.atomic_write`); anything else is refused.
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ import stat
 import sys
 from pathlib import Path
 
-from golden.errors import UserError
-from golden.memory import require_memory
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.memory import require_memory
 
 __all__ = [
     "Parser",

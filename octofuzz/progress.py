@@ -15,7 +15,7 @@ import os
 import sys
 import time
 
-from golden.errors import UserError
+from octofuzz.golden.errors import UserError
 
 __all__ = ["Progress", "announce", "clock", "ANNOUNCE_S", "CONFIRM_S"]
 

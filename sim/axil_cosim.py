@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: MIT
 """Cosimulation of the AXI4-Lite top of a fuzzy core (what the Zynq PS sees).
 
-:func:`run_axil_cosim` emits the RTL exactly as ``octofuzz rtl`` does (:func:`hw.build.build_rtl`:
-the Verilog-2001 top ``<core>_axil.v`` and the Amaranth bus module it instantiates),
-writes the bench configuration (register offsets from the generated register map, expected
-outputs and flags from golden/, the expected MAGIC/ID/INFO words) and runs
-:mod:`sim.tb_axil_fuzzy` with cocotbext-axi's ``AxiLiteMaster``.
+:func:`run_axil_cosim` emits the RTL exactly as ``octofuzz rtl`` does
+(:func:`octofuzz.hw.build.build_rtl`: the Verilog-2001 top ``<core>_axil.v`` and the Amaranth bus
+module it instantiates), writes the bench configuration (register offsets from the generated
+register map, expected outputs and flags from golden/, the expected MAGIC/ID/INFO words) and runs
+:mod:`octofuzz.sim.tb_axil_fuzzy` with cocotbext-axi's ``AxiLiteMaster``.
 
 The expected ID is recomputed here from its definition (the first 32 bits of
 SHA-256(spec SHA-256 hex + config SHA-256 hex), ``docs/hardware.md``), with the config's
@@ -19,11 +19,10 @@ import json
 from pathlib import Path
 
 import numpy as np
-
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.names import clean_identifier
-from golden.spec_loader import load_spec
-from sim.runner import CocotbResults, run_cocotb
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.names import clean_identifier
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.runner import CocotbResults, run_cocotb
 
 __all__ = [
     "HOPFIELD_MAGIC",
@@ -60,7 +59,7 @@ def _reg_name(text: str) -> str:
 def write_axil_tb_config(
     spec, config_path: Path, constants, core, regmap, x_raw: np.ndarray, path: Path
 ) -> Path:
-    """Bench configuration for :mod:`sim.tb_axil_fuzzy`."""
+    """Bench configuration for :mod:`octofuzz.sim.tb_axil_fuzzy`."""
     c = constants
     res = FixedModel(c).infer_raw(np.asarray(x_raw, dtype=np.int64))
     vectors = []
@@ -97,7 +96,7 @@ def write_axil_tb_config(
 
 
 def bus_config(regmap, *, magic: int, runs: list[dict], work_dir: Path) -> Path:
-    """Write the :mod:`sim.tb_axil_bus` configuration (offsets from the register map, the
+    """Write the :mod:`octofuzz.sim.tb_axil_bus` configuration (offsets from the register map, the
     expected words from the caller) and return its path; the trace goes beside it."""
     work_dir = Path(work_dir).resolve()
     offsets = {r.name: r.offset for r in regmap.registers}
@@ -123,7 +122,7 @@ def bus_config(regmap, *, magic: int, runs: list[dict], work_dir: Path) -> Path:
 
 
 def read_trace(work_dir: Path) -> dict:
-    """What :mod:`sim.tb_axil_bus` measured (``start_to_done_clocks``)."""
+    """What :mod:`octofuzz.sim.tb_axil_bus` measured (``start_to_done_clocks``)."""
     return json.loads((Path(work_dir).resolve() / TRACE).read_text())
 
 
@@ -152,8 +151,8 @@ def fuzzy_runs(constants, regmap, x_raw: np.ndarray) -> list[dict]:
 
 def hopfield_runs(spec, regmap, vectors_raw: np.ndarray, mode: str = "sync") -> list[dict]:
     """One bus run per ternary vector (values -1/0/1): IN_VECTOR/IN_MODE and the golden
-    recall's OUT_* words (:func:`golden.hopfield.recall_batch_raw`)."""
-    from golden.hopfield import encode_ternary, recall_batch_raw
+    recall's OUT_* words (:func:`octofuzz.golden.hopfield.recall_batch_raw`)."""
+    from octofuzz.golden.hopfield import encode_ternary, recall_batch_raw
 
     vectors_raw = np.asarray(vectors_raw, dtype=np.int64)
     batch = recall_batch_raw(spec, vectors_raw, mode=mode)
@@ -188,12 +187,12 @@ def hopfield_runs(spec, regmap, vectors_raw: np.ndarray, mode: str = "sync") -> 
 def run_hopfield_axil_cosim(
     spec_arg: str, vectors_raw: np.ndarray, *, work_dir: Path, mode: str = "sync"
 ) -> CocotbResults:
-    """Emit the Hopfield AXI4-Lite top (as ``octofuzz rtl``) and run :mod:`sim.tb_axil_bus`
+    """Emit the Hopfield AXI4-Lite top (as ``octofuzz rtl``) and run :mod:`octofuzz.sim.tb_axil_bus`
     with one run per vector against golden/."""
-    from golden.hopfield_spec import load_hopfield_spec
-    from hw.build import build_rtl
-    from hw.hopfield import core_layouts
-    from hw.hopfield_axil import hopfield_register_map
+    from octofuzz.golden.hopfield_spec import load_hopfield_spec
+    from octofuzz.hw.build import build_rtl
+    from octofuzz.hw.hopfield import core_layouts
+    from octofuzz.hw.hopfield_axil import hopfield_register_map
 
     work_dir = Path(work_dir)
     spec = load_hopfield_spec(spec_arg)
@@ -213,7 +212,7 @@ def run_hopfield_axil_cosim(
         name=f"{built.name}-axil",
         sources=[built.axil_regs, built.axil_top],
         toplevel=f"{built.name}_axil",
-        test_module="sim.tb_axil_bus",
+        test_module="octofuzz.sim.tb_axil_bus",
         extra_env={"OCTOFUZZ_BUS_CONFIG": str(cfg)},
     )
 
@@ -222,8 +221,8 @@ def run_axil_cosim(
     spec_arg, config_path, x_raw: np.ndarray, *, work_dir: Path, check: bool = True
 ) -> CocotbResults:
     """Emit the AXI4-Lite top for ``config_path`` into ``work_dir`` and run its benches."""
-    from hw.build import build_rtl, make_fuzzy_core
-    from hw.regmap import fuzzy_register_map
+    from octofuzz.hw.build import build_rtl, make_fuzzy_core
+    from octofuzz.hw.regmap import fuzzy_register_map
 
     work_dir = Path(work_dir)
     spec = load_spec(spec_arg)
@@ -250,7 +249,7 @@ def run_axil_cosim(
         name=f"{built.name}-axil",
         sources=[built.axil_regs, built.axil_top],
         toplevel=f"{built.name}_axil",
-        test_module=["sim.tb_axil_fuzzy", "sim.tb_axil_bus"],
+        test_module=["octofuzz.sim.tb_axil_fuzzy", "octofuzz.sim.tb_axil_bus"],
         extra_env={"OCTOFUZZ_TB_CONFIG": str(cfg), "OCTOFUZZ_BUS_CONFIG": str(bus)},
         check=check,
     )

@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: MIT
 """Cosimulation of the AXI4-Stream top of a fuzzy core (cocotbext-axi source and sink).
 
-:func:`run_axis_cosim` emits the RTL exactly as ``octofuzz rtl`` does (:func:`hw.build.build_rtl`:
-the thin top ``<core>_axis.sv`` and the Amaranth stream block ``<core>_axis_core.sv``), writes
-the bench configuration (the tdata packing from the build's manifest, expected outputs and
-flags from golden/) and runs every test of :mod:`sim.tb_axis_fuzzy` in ONE simulator build.
+:func:`run_axis_cosim` emits the RTL exactly as ``octofuzz rtl`` does
+(:func:`octofuzz.hw.build.build_rtl`: the thin top ``<core>_axis.sv`` and the Amaranth stream block
+``<core>_axis_core.sv``), writes the bench configuration (the tdata packing from the build's
+manifest, expected outputs and flags from golden/) and runs every test of
+:mod:`octofuzz.sim.tb_axis_fuzzy` in ONE simulator build.
 """
 
 from __future__ import annotations
@@ -13,10 +14,9 @@ import json
 from pathlib import Path
 
 import numpy as np
-
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from sim.runner import CocotbResults, run_cocotb
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.runner import CocotbResults, run_cocotb
 
 __all__ = ["golden_vectors", "run_axis_cosim"]
 
@@ -56,7 +56,7 @@ def run_axis_cosim(
 
     Returns the cocotb results and the full-rate trace (``n``, clocks, gaps, mismatches).
     """
-    from hw.build import build_rtl
+    from octofuzz.hw.build import build_rtl
 
     work_dir = Path(work_dir)
     spec = load_spec(spec_arg)
@@ -82,7 +82,7 @@ def run_axis_cosim(
         name=f"{built.name}-axis",
         sources=[built.axis_core, built.axis_top],
         toplevel=f"{built.name}_axis",
-        test_module="sim.tb_axis_fuzzy",
+        test_module="octofuzz.sim.tb_axis_fuzzy",
         extra_env={"OCTOFUZZ_TB_CONFIG": str(cfg_path)},
         check=check,
     )

@@ -7,16 +7,17 @@ free inputs and the property modules of ``sim/properties/`` (SystemVerilog, read
 ``read_verilog -formal -sv``): every input port of the design is an input of the formal top,
 which the solver may set to anything in every clock, within the assumptions.
 
-- Register file (:class:`hw.axil_regfile.AxiLiteRegisterFile`): its hardware ports (``ro``
+- Register file (:class:`octofuzz.hw.axil_regfile.AxiLiteRegisterFile`): its hardware ports (``ro``
   values, event ``_set`` / ``_clr``) are free; the AXI4-Lite slave rules
   (``axil_slave.sv``, after ZipCPU's faxil_slave) and one model per field of the register
   map, chosen by access type (``axil_regs.sv``), check it.
-- Bus top of a fuzzy core (:class:`hw.axil.AxiLiteFuzzy`): the core is replaced by
+- Bus top of a fuzzy core (:class:`octofuzz.hw.axil.AxiLiteFuzzy`): the core is replaced by
   :class:`CoreStub`, whose outputs are free (``f_core_*``) under the assumptions of a legal
   stream core (``stream.sv``); the datapath is gone, the glue (START, BUSY, result capture,
   DONE) stays, and DONE is checked end to end.
 
-:func:`regfile_tasks` and :func:`top_tasks` give the :class:`sim.formal.FormalTask` of each.
+:func:`regfile_tasks` and :func:`top_tasks` give the :class:`octofuzz.sim.formal.FormalTask` of
+each.
 """
 
 from __future__ import annotations
@@ -28,10 +29,9 @@ from amaranth.back import rtlil
 from amaranth.hdl import Cat, Const, Instance, Module, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
-
-from hw.fuzzy_common import stream_signature
-from hw.regmap import RegisterMap
-from sim.formal import FormalTask
+from octofuzz.hw.fuzzy_common import stream_signature
+from octofuzz.hw.regmap import RegisterMap
+from octofuzz.sim.formal import FormalTask
 
 __all__ = [
     "CoreStub",
@@ -52,7 +52,7 @@ _SLAVE = ("awready", "wready", "bresp", "bvalid", "arready", "rdata", "rresp", "
 
 def property_sources(*names: str) -> dict[str, str]:
     """Texts of the property files ``sim/properties/<name>`` (all of them by default)."""
-    folder = resources.files("sim") / "properties"
+    folder = resources.files("octofuzz.sim") / "properties"
     return {name: (folder / name).read_text(encoding="utf-8") for name in names or _PROPERTY_FILES}
 
 
@@ -139,7 +139,7 @@ def _clocked(p) -> dict:
 
 
 def _protocol(m: Module, p: dict, *, addr_bits: int, reset_comb: bool = True) -> None:
-    """hw.axil_regfile's documented protocol: at most one write and one read outstanding,
+    """octofuzz.hw.axil_regfile's documented protocol: at most one write and one read outstanding,
     each answered in the next clock, nothing valid in any reset clock."""
     m.submodules.axi = Instance(
         "axil_slave_props",
@@ -199,7 +199,7 @@ def _const_check(m: Module, reg, where: dict, rd: dict) -> bool:
 
 def _regfile_model(m: Module, p: dict, w: dict, rmap: RegisterMap) -> None:
     """One field model per field of ``rmap`` (axil_regs.sv), the interrupt, responses."""
-    from hw.axil_regfile import field_port
+    from octofuzz.hw.axil_regfile import field_port
 
     ab = rmap.addr_bits
     wr, rd = _write_read_ports(p, w)
@@ -273,7 +273,7 @@ def _responses(m: Module, p: dict, w: dict, rmap: RegisterMap) -> None:
         "axil_resp_model",
         p_AW=ab,
         p_MAPPED=Const(mapped, 1 << (ab - 2)),
-        p_UNMAPPED_RESP=Const(0, 2),  # hw.axil_regfile: unmapped words read 0 with OKAY
+        p_UNMAPPED_RESP=Const(0, 2),  # octofuzz.hw.axil_regfile: unmapped words read 0 with OKAY
         **_clocked(p),
         i_i_wr_issue=w["wr_issue"],
         i_i_wr_addr=w["wr_addr"],
@@ -431,7 +431,7 @@ def regfile_tasks(
     """Tasks of the register file of ``rmap`` (with the defects ``plant`` put back):
     ``protocol`` and ``regs`` (k-induction; measured to close at depths 3 and 5, depths 4
     and 6 leave room), ``cover`` (every cover within 8 clocks; they need 4)."""
-    from hw.axil_regfile import AxiLiteRegisterFile
+    from octofuzz.hw.axil_regfile import AxiLiteRegisterFile
 
     def dut():
         return AxiLiteRegisterFile(regmap=rmap, plant=plant)

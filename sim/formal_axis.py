@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""Formal harnesses of the AXI4-Stream logic: the skid buffer (:mod:`hw.skid`).
+"""Formal harnesses of the AXI4-Stream logic: the skid buffer (:mod:`octofuzz.hw.skid`).
 
 The producer side is free under the AXI4-Stream source rules (``stream_handshake`` with
 ``SOURCE_IS_DUT = 0``: valid held until ready, payload stable while stalled, nothing valid
@@ -13,9 +13,8 @@ ready of issue 14), with Yosys on the design alone.
 from __future__ import annotations
 
 from amaranth.hdl import Instance, Module, Signal
-
-from sim.formal import FormalTask, run_yosys
-from sim.formal_axil import flat_ports, formal_task
+from octofuzz.sim.formal import FormalTask, run_yosys
+from octofuzz.sim.formal_axil import flat_ports, formal_task
 
 __all__ = ["comb_paths", "skid_tasks", "stream_checks", "stream_top_tasks"]
 
@@ -49,7 +48,7 @@ def skid_tasks(*, width: int = 8, depth: int = 20, prefix: str = "skid") -> dict
     """``stream`` (BMC to ``depth``; k-induction does not close: a payload may wait in the
     skid register behind a consumer that never becomes ready) and ``cover`` tasks of a
     ``width``-bit SkidBuffer."""
-    from hw.skid import SkidBuffer
+    from octofuzz.hw.skid import SkidBuffer
 
     def attach(m, p):
         stream_checks(m, p, i="i", o="o", width=width, max_fill=2)
@@ -107,20 +106,19 @@ def stream_top_tasks(
     constants, *, latency: int = 2, ii: int = 1, depth: int = 20, prefix: str = "axis"
 ) -> dict[str, FormalTask]:
     """``stream_in`` / ``stream_out`` (BMC to ``depth``), ``stream_tlast`` (BMC to 12) and
-    ``cover`` tasks of :class:`hw.axis.AxiStreamFuzzy`
-    around a :class:`sim.formal_axil.CoreStub` of ``constants`` (``latency`` / ``ii``: the
+    ``cover`` tasks of :class:`octofuzz.hw.axis.AxiStreamFuzzy`
+    around a :class:`octofuzz.sim.formal_axil.CoreStub` of ``constants`` (``latency`` / ``ii``: the
     stub's, which size the tlast FIFO; the stub holds at most ceil(latency / ii) inputs).
 
     Checked: s_axis is taken under the source rules and m_axis obeys them (tvalid low in every
     reset clock); the core sees the s_axis inputs in order and unchanged (fields sliced as
-    :func:`hw.axis.stream_packing` places them), m_axis carries the core's results in order
+    :func:`octofuzz.hw.axis.stream_packing` places them), m_axis carries the core's results in order
     and unchanged (same), and each beat's tlast comes out with its own result."""
     import math
 
     from amaranth.hdl import Cat
-
-    from hw.axis import AxiStreamFuzzy, stream_packing
-    from sim.formal_axil import CoreStub, FormalDut
+    from octofuzz.hw.axis import AxiStreamFuzzy, stream_packing
+    from octofuzz.sim.formal_axil import CoreStub, FormalDut
 
     c = constants
     packing = stream_packing(c)

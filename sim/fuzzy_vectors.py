@@ -23,9 +23,8 @@ from collections.abc import Iterator, Sequence
 from fractions import Fraction
 
 import numpy as np
-
-from golden.qformat import QFormat
-from golden.spec import FisSpec
+from octofuzz.golden.qformat import QFormat
+from octofuzz.golden.spec import FisSpec
 
 __all__ = [
     "TABLE4_DEG",

@@ -2,7 +2,7 @@
 """``octofuzz cosim``: RTL of a spec + fixed config against golden/, bit for bit.
 
 :func:`verify` emits the core of ``config`` (``hw/``), builds it with the batched Verilator
-harness (:mod:`sim.harness`) and streams one of three vector sets through it:
+harness (:mod:`octofuzz.sim.harness`) and streams one of three vector sets through it:
 
 - default (``count`` given, ``exhaustive`` False): the directed set (Table 4's point, every
   set parameter of every input with its +-1 LSB neighbours, range ends and beyond, zero,
@@ -10,10 +10,10 @@ harness (:mod:`sim.harness`) and streams one of three vector sets through it:
 - ``exhaustive``: every combination of input words (2 ** total input width), split over
   ``jobs`` harness processes.
 
-Every output word and flag is compared; :class:`~sim.fuzzy_cosim.CosimReport` holds the
+Every output word and flag is compared; :class:`~octofuzz.sim.fuzzy_cosim.CosimReport` holds the
 count, the mismatch count and the first mismatches decoded (inputs, expected, actual).
 ``plant_lsb=True`` gives the golden model constants with one value off by one LSB
-(:func:`sim.fuzzy_cosim.planted_constants`) while the RTL keeps the true ones (so no extra
+(:func:`octofuzz.sim.fuzzy_cosim.planted_constants`) while the RTL keeps the true ones (so no extra
 simulator build): the run must then report mismatches (a check that cannot fail proves
 nothing).
 """
@@ -25,16 +25,15 @@ import threading
 from dataclasses import dataclass
 
 import numpy as np
-
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from sim.fuzzy_cosim import (
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.fuzzy_cosim import (
     CosimReport,
     harness_check_sharded,
     planted_constants,
     prepare_fuzzy_dut,
 )
-from sim.fuzzy_vectors import (
+from octofuzz.sim.fuzzy_vectors import (
     critical_values_raw,
     exhaustive_count,
     exhaustive_shard,

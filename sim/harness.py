@@ -27,8 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-
-from sim.runner import build_verilated
+from octofuzz.sim.runner import build_verilated
 
 __all__ = [
     "HARNESS_CPP",

@@ -7,7 +7,7 @@ writes and reads, reset in the middle of a write and of a read, unmapped words, 
 interrupt (masked, raised, cleared) around one run whose START-to-DONE clocks it measures.
 
 Told everything through ``OCTOFUZZ_BUS_CONFIG`` (JSON, written by
-:func:`sim.axil_cosim.write_bus_config`)::
+:func:`octofuzz.sim.axil_cosim.write_bus_config`)::
 
     {"magic": [0, 1330010673], "scratch": 24, "unmapped": 4092,
      "ctrl": 12, "status": 16, "start": 1, "irq_en": 2, "busy": 1, "done": 2,

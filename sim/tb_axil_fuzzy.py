@@ -2,7 +2,7 @@
 """cocotb tests of the AXI4-Lite top of a fuzzy core, driven by cocotbext-axi.
 
 Told everything through ``OCTOFUZZ_TB_CONFIG`` (JSON, written by
-:func:`sim.axil_cosim.write_axil_tb_config`)::
+:func:`octofuzz.sim.axil_cosim.write_axil_tb_config`)::
 
     {"regs": {"MAGIC": 0, "ID": 4, ..., "IN_DTHETA": 32, "OUT_DW1R": 64, ...},
      "magic": 1330010673, "id": <expected ID>, "info": <expected INFO>,

@@ -2,9 +2,10 @@
 """cocotb tests of the AXI4-Stream top of a fuzzy core, driven by cocotbext-axi.
 
 Told everything through ``OCTOFUZZ_TB_CONFIG`` (JSON, written by
-:func:`sim.axis_cosim.write_axis_tb_config`)::
+:func:`octofuzz.sim.axis_cosim.write_axis_tb_config`)::
 
-    {"packing": {...},                 # hw.axis.StreamPacking.as_dict(): field bit positions
+    {"packing": {...},                 # octofuzz.hw.axis.StreamPacking.as_dict(): field bit
+    positions
      "latency": 30, "ii": 1,           # documented; checked by the full-rate trace
      "vectors": [{"in": [-13, 7], "out": [...], "flags": 0}, ...],   # golden/
      "frames": [3, 1, 5, ...],         # beats per packet (tlast on the last beat)

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""cocotb benches of :class:`hw.hopfield.HopfieldCore` against :mod:`golden.hopfield`.
+"""cocotb benches of :class:`octofuzz.hw.hopfield.HopfieldCore` against
+:mod:`octofuzz.golden.hopfield`.
 
 Environment (set by ``tests/test_hopfield_cosim.py``):
 
@@ -11,7 +12,7 @@ Environment (set by ``tests/test_hopfield_cosim.py``):
 Every input is sent in both update modes (the mode is a runtime input bit, so one build
 serves both), in a shuffled order with random idle cycles and random backpressure. The
 expected output of each word is computed by the integer golden model
-(:func:`golden.hopfield.recall_batch_raw`), bit for bit on every field and flag.
+(:func:`octofuzz.golden.hopfield.recall_batch_raw`), bit for bit on every field and flag.
 """
 
 from __future__ import annotations
@@ -22,17 +23,16 @@ import random
 import cocotb
 import numpy as np
 from cocotb.triggers import RisingEdge
-
-from golden.hopfield import (
+from octofuzz.golden.hopfield import (
     MODES,
     all_ternary_vectors,
     decode_ternary_codes,
     encode_ternary,
     recall_batch_raw,
 )
-from golden.hopfield_spec import load_hopfield_spec
-from hw.hopfield import core_layouts
-from sim.streams import StreamTB, pack_fields, unpack_fields
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.hw.hopfield import core_layouts
+from octofuzz.sim.streams import StreamTB, pack_fields, unpack_fields
 
 SPEC = load_hopfield_spec(os.environ.get("OCTOFUZZ_HOPFIELD_SPEC", "hopfield-paper"))
 VECTORS = os.environ.get("OCTOFUZZ_HOPFIELD_VECTORS", "all")

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """cocotb benches of the Mexican-hat video core (AXI4-Stream video top) against golden/.
 
-Environment (set by :func:`sim.mexhat_cosim.run_mexhat_cosim`):
+Environment (set by :func:`octofuzz.vision.mexhat_cosim.run_mexhat_cosim`):
 
 - ``OCTOFUZZ_MEXHAT_FRAMES``: ``.npy`` file, u8 frames (count, height, width);
 - ``OCTOFUZZ_MEXHAT_SIGMAS``: the scales the RTL was built with, e.g. ``1.5,3,6``;
@@ -13,7 +13,7 @@ Environment (set by :func:`sim.mexhat_cosim.run_mexhat_cosim`):
 Frames go back to back through cocotbext-axi ``AxiStreamSource`` (one AXI4-Stream packet
 per line: ``tlast`` on its last pixel, ``tuser`` on the first pixel of a frame) and come
 back through ``AxiStreamSink``; every output pixel, ``tuser`` and line length is compared
-with :func:`golden.vision.mexhat_fixed.mexhat_fixed_raw`.
+with :func:`octofuzz.golden.mexhat_fixed.mexhat_fixed_raw`.
 """
 
 from __future__ import annotations
@@ -29,8 +29,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles
 from cocotb.utils import get_sim_time
 from cocotbext.axi import AxiStreamBus, AxiStreamFrame, AxiStreamSink, AxiStreamSource
-
-from golden.vision.mexhat_fixed import mexhat_constants, mexhat_fixed_raw
+from octofuzz.golden.mexhat_fixed import mexhat_constants, mexhat_fixed_raw
 
 FRAMES = os.environ.get("OCTOFUZZ_MEXHAT_FRAMES", "")
 SIGMAS = tuple(float(s) for s in os.environ.get("OCTOFUZZ_MEXHAT_SIGMAS", "1.5,3,6").split(","))

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""cocotb bench of the self-test wrapper's Vivado top (:mod:`hw.selftest`) over AXI4-Lite.
+"""cocotb bench of the self-test wrapper's Vivado top (:mod:`octofuzz.hw.selftest`) over AXI4-Lite.
 
 The DUT is the Verilog-2001 top (``aclk``/``aresetn``, ``s_axi_*``, ``irq``, ``led_pass``,
 ``led_done``) around a core and the ROMs initialised from a vector set. The bench drives it

@@ -2,7 +2,7 @@
 """cocotb tests: any one-stream-in / one-stream-out core against a file of expected words.
 
 The bench is told everything through ``OCTOFUZZ_TB_CONFIG``, a JSON file written by
-:func:`sim.fuzzy_cosim.write_tb_config` (or any caller)::
+:func:`octofuzz.sim.fuzzy_cosim.write_tb_config` (or any caller)::
 
     {"vectors": "<.npz with uint8 arrays 'inputs' (n, in_bytes) and 'expected' (n, out_bytes)>",
      "out_fields": [["dW1R_raw", 16], ...],   # output payload layout, for readable mismatches
@@ -25,8 +25,7 @@ import os
 import cocotb
 import numpy as np
 from cocotb.triggers import RisingEdge
-
-from sim.streams import StreamTB, unpack_fields
+from octofuzz.sim.streams import StreamTB, unpack_fields
 
 _CONFIG = json.loads(open(os.environ["OCTOFUZZ_TB_CONFIG"]).read())
 _DATA = np.load(_CONFIG["vectors"])

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""cocotb tests of :class:`sim.toy_adder.StreamAdder` (proves runner + stream parts).
+"""cocotb tests of :class:`octofuzz.sim.toy_adder.StreamAdder` (proves runner + stream parts).
 
 Environment: ``OCTOFUZZ_ADDER_WIDTH`` (default 8), ``OCTOFUZZ_TB_WORDS`` (default 400),
 ``OCTOFUZZ_TB_EXPECT_OFFSET`` (default 0; 1 makes the bench expect ``a + b + 1``, so that a
@@ -13,8 +13,7 @@ import os
 import random
 
 import cocotb
-
-from sim.streams import StreamTB, pack_fields
+from octofuzz.sim.streams import StreamTB, pack_fields
 
 WIDTH = int(os.environ.get("OCTOFUZZ_ADDER_WIDTH", "8"))
 WORDS = int(os.environ.get("OCTOFUZZ_TB_WORDS", "400"))

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """An AXI4-Lite master for the Amaranth simulator (tests of components with
-:class:`hw.axil_regfile.AxiLiteSignature`): the clock is a process toggling ``aclk``, the
+:class:`octofuzz.hw.axil_regfile.AxiLiteSignature`): the clock is a process toggling ``aclk``, the
 bench waits on its rising edge (values read after ``posedge`` are those after the edge)."""
 
 from __future__ import annotations

@@ -111,8 +111,8 @@ def write_tiny(
 
 
 def constants_for(spec_path, config_path):
-    from golden.fixed import build_constants, load_fixed_config
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.fixed import build_constants, load_fixed_config
+    from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec(str(spec_path))
     return build_constants(spec, load_fixed_config(str(config_path), spec))

@@ -7,15 +7,14 @@ import os
 import threading
 
 import pytest
-
-from golden.atomic_write import (
+from octofuzz.golden.atomic_write import (
     FOLDER_MARKER,
     atomic_folder,
     atomic_path,
     write_bytes_atomic,
     write_text_atomic,
 )
-from golden.errors import UserError
+from octofuzz.golden.errors import UserError
 
 
 def test_file_replaced_whole_and_keeps_its_mode(tmp_path):

@@ -5,8 +5,8 @@ import argparse
 
 import pytest
 from bad_input import assert_refused, snapshot
+from octofuzz.golden.errors import UserError
 
-from golden.errors import UserError
 from octofuzz import cli
 
 

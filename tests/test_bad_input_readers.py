@@ -739,7 +739,7 @@ def test_vectors_without_out_or_spec(tmp_path, capsys):
 def fuzzy_set(tmp_path_factory):
     """A small fuzzy set of the built-in paper spec and config (their sources resolve from
     any folder), written once."""
-    from golden.vectors import VectorParams, generate, write_vector_set
+    from octofuzz.golden.vectors import VectorParams, generate, write_vector_set
 
     out = tmp_path_factory.mktemp("set") / "vs"
     write_vector_set(generate(VectorParams("fuzzy", "paper", "paper-q", "random", 8, 3)), out)
@@ -764,7 +764,7 @@ def _set_field(path, value):
 def _widen_first_input(doc):
     """One bit more for the first input field, its Q format and the word width: consistent
     in itself, but not what the spec and config give."""
-    from golden.qformat import QFormat
+    from octofuzz.golden.qformat import QFormat
 
     field = doc["layout"]["inputs"][0]
     q = QFormat.parse(field["q"])

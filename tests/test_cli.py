@@ -4,8 +4,8 @@
 import argparse
 
 import pytest
+from octofuzz.golden.errors import SpecError
 
-from golden.errors import SpecError
 from octofuzz import cli
 
 

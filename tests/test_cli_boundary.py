@@ -8,8 +8,8 @@ import errno
 import io
 
 import pytest
+from octofuzz.golden.errors import UserError
 
-from golden.errors import UserError
 from octofuzz import cli
 
 
@@ -103,7 +103,7 @@ def test_failed_rtl_run_keeps_the_earlier_good_run(tmp_path, capsys):
 
 
 def test_interrupted_dataset_keeps_old_images_with_their_labels(tmp_path, monkeypatch, capsys):
-    from golden.vision import dataset
+    from octofuzz.vision import dataset
 
     out = tmp_path / "ds"
     assert cli.main(["dataset", "curb", "--count", "2", "--size", "160x90", "--out", str(out)]) == 0

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from octofuzz.golden.csv_io import read_columns
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec_loader import load_spec
 
-from golden.csv_io import read_columns
-from golden.reference import infer
-from golden.spec_loader import load_spec
 from octofuzz.cli import main
 
 OUTPUTS = ["dW1R", "dW1L", "dW2R", "dW2L", "dW3R", "dW3L", "dW4R", "dW4L"]

@@ -8,11 +8,7 @@ import json
 
 import numpy as np
 import pytest
-
-from golden.errors import ConfigError
-from golden.spec_loader import load_spec
-from octofuzz.cli import main
-from sim.closed_loop import (
+from octofuzz.flight.closed_loop import (
     ClosedLoopConfig,
     Measurement,
     Trace,
@@ -21,12 +17,16 @@ from sim.closed_loop import (
     run_closed_loop,
     settling_time,
 )
-from sim.closed_loop_controllers import (
+from octofuzz.flight.controllers import (
     PID_PAPER_TUNED,
     FuzzyFloatController,
     PidController,
     PidGains,
 )
+from octofuzz.golden.errors import ConfigError
+from octofuzz.golden.spec_loader import load_spec
+
+from octofuzz.cli import main
 
 
 def test_settling_time_by_hand():
@@ -226,10 +226,11 @@ def test_cli_json_keys_and_out_files(capsys, tmp_path):
         "band_2pct_phi_deg",
     }
     assert obj["diverged_s"] is None
-    from golden.atomic_write import FOLDER_MARKER  # marks a folder a later run may replace
+    from octofuzz.golden.atomic_write import FOLDER_MARKER  # marks a folder a later run may replace
 
     assert {p.name for p in (tmp_path / "o").iterdir()} == {
-        ".octofuzz-output",  # golden.atomic_write.FOLDER_MARKER: the folder is one whole run
+        # octofuzz.golden.atomic_write.FOLDER_MARKER: the folder is one whole run
+        ".octofuzz-output",
         "timeseries.csv",
         "plot.png",
         "metrics.json",
@@ -248,7 +249,7 @@ def test_cli_bad_config_is_one_line_exit_2(capsys, tmp_path):
 
 
 def test_report_has_the_2pct_column_and_names_the_like_for_like_pair(tmp_path, monkeypatch):
-    import sim.closed_loop_report as report
+    import octofuzz.flight.report as report
 
     rows = tuple(r for r in report.ROWS if r[1] in ("pid", "pd"))
     monkeypatch.setattr(report, "ROWS", rows)

@@ -8,11 +8,10 @@ import dataclasses
 
 import numpy as np
 import pytest
-
-from golden.spec_loader import load_spec
-from sim.closed_loop import ClosedLoopConfig, run_closed_loop
-from sim.closed_loop_controllers import FuzzyFixedController
-from sim.closed_loop_rtl import run_rtl_loop
+from octofuzz.flight.closed_loop import ClosedLoopConfig, run_closed_loop
+from octofuzz.flight.controllers import FuzzyFixedController
+from octofuzz.flight.rtl import run_rtl_loop
+from octofuzz.golden.spec_loader import load_spec
 
 SPEC, FIXED = "paper-rate", "paper-q-wavg"
 

@@ -10,11 +10,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from golden.fixed import build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from sim.axil_cosim import read_trace, run_axil_cosim, run_hopfield_axil_cosim
-from sim.fuzzy_verify import directed_raw
+from octofuzz.golden.fixed import build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.axil_cosim import read_trace, run_axil_cosim, run_hopfield_axil_cosim
+from octofuzz.sim.fuzzy_verify import directed_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,7 +43,7 @@ BUS_CASES = {
     ],
 )
 def test_axil_top_fuzzy(tmp_path, config):
-    from hw.build import make_fuzzy_core
+    from octofuzz.hw.build import make_fuzzy_core
 
     cfg = ROOT / "golden" / "configs" / config
     spec = load_spec("paper")
@@ -69,8 +68,8 @@ def test_axil_top_fuzzy(tmp_path, config):
 
 @pytest.mark.xdist_group("cosim-axil-hopfield")
 def test_axil_top_hopfield(tmp_path):
-    from golden.hopfield import all_ternary_vectors, recall_batch_raw
-    from golden.hopfield_spec import load_hopfield_spec
+    from octofuzz.golden.hopfield import all_ternary_vectors, recall_batch_raw
+    from octofuzz.golden.hopfield_spec import load_hopfield_spec
 
     vectors = all_ternary_vectors(3)
     results = run_hopfield_axil_cosim("hopfield-paper", vectors, work_dir=tmp_path)

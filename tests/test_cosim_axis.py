@@ -11,11 +11,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from golden.fixed import build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from sim.axis_cosim import run_axis_cosim
-from sim.fuzzy_verify import directed_raw
+from octofuzz.golden.fixed import build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.axis_cosim import run_axis_cosim
+from octofuzz.sim.fuzzy_verify import directed_raw
 
 ROOT = Path(__file__).resolve().parents[1]
 BENCHES = ["full_rate_trace", "random_pauses_both_sides", "tready_toggling_inside_a_clock"]

@@ -18,17 +18,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from sim.fuzzy_cosim import (
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.fuzzy_cosim import (
     cocotb_check,
     harness_check,
     planted_constants,
     prepare_fuzzy_dut,
 )
-from sim.fuzzy_vectors import exhaustive_chunks, random_raw
-from sim.fuzzy_verify import directed_raw
+from octofuzz.sim.fuzzy_vectors import exhaustive_chunks, random_raw
+from octofuzz.sim.fuzzy_verify import directed_raw
 
 CONFIGS = Path(__file__).resolve().parents[1] / "golden" / "configs"
 

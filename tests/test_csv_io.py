@@ -5,9 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from golden.csv_io import format_columns, read_columns, write_columns
-from golden.errors import InputDataError
+from octofuzz.golden.csv_io import format_columns, read_columns, write_columns
+from octofuzz.golden.errors import InputDataError
 
 
 def _csv(tmp_path, text):

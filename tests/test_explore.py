@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""golden.explore + ``octofuzz explore``: parameters, configs, resumable sweeps, Pareto, budget.
+"""octofuzz.explore.sweep + ``octofuzz explore``: parameters, configs, resumable sweeps, Pareto,
+budget.
 
 Synthesis is replaced by a fake estimator (a fixed formula of the widths); grids are tiny."""
 
@@ -7,12 +8,12 @@ import csv
 import tomllib
 
 import pytest
+from octofuzz.explore import sweep as ex
+from octofuzz.golden.errors import ConfigError, UserError
+from octofuzz.golden.fixed import load_fixed_config
+from octofuzz.golden.fixed.quant import quant_errors
+from octofuzz.golden.spec_loader import load_spec
 
-from golden import explore as ex
-from golden.errors import ConfigError, UserError
-from golden.fixed import load_fixed_config
-from golden.fixed.quant import quant_errors
-from golden.spec_loader import load_spec
 from octofuzz.cli import main
 
 SPEC = load_spec("paper")
@@ -111,8 +112,8 @@ def test_variant_accumulators_are_the_exact_minimum():
             "accumulators": {**doc["accumulators"], key: doc["accumulators"][key] - 1},
         }
         with pytest.raises(ConfigError, match=f"accumulators.{key}"):
-            from golden.fixed.config import parse_fixed_config
-            from golden.fixed.constants import build_constants
+            from octofuzz.golden.fixed.config import parse_fixed_config
+            from octofuzz.golden.fixed.constants import build_constants
 
             build_constants(SPEC, parse_fixed_config(narrower, SPEC, label="t"))
 
@@ -265,9 +266,9 @@ def test_screen_must_be_a_subgrid(tmp_path):
 
 @pytest.fixture
 def fake_synth(monkeypatch):
-    import hw.estimate
+    import octofuzz.hw.estimate
 
-    monkeypatch.setattr(hw.estimate, "estimator", lambda spec, **kw: fake_estimate())
+    monkeypatch.setattr(octofuzz.hw.estimate, "estimator", lambda spec, **kw: fake_estimate())
 
 
 def test_cli_sweep_writes_table_csv_and_pareto(tmp_path, fake_synth, capsys, monkeypatch):
@@ -392,7 +393,7 @@ def _device_synth(monkeypatch, too_big):
     """An estimator where configs with ``too_big(config)`` need 53,300 LUT (100 more than the
     xc7z020 has) and nothing else, the others 50,000 LUT and 130 RAMB36: the too-big ones are
     the cheaper by summed device fraction (1.00 against 1.87)."""
-    import hw.estimate
+    import octofuzz.hw.estimate
 
     base = fake_estimate()
 
@@ -403,7 +404,7 @@ def _device_synth(monkeypatch, too_big):
         )
         return est
 
-    monkeypatch.setattr(hw.estimate, "estimator", lambda spec, **kw: estimate)
+    monkeypatch.setattr(octofuzz.hw.estimate, "estimator", lambda spec, **kw: estimate)
 
 
 # two minimal candidates: lanes is not a width, so M = 64 with 1 and with 2 lanes both stay
@@ -434,11 +435,11 @@ def test_cli_budget_skips_a_cheaper_config_that_does_not_fit(tmp_path, monkeypat
 
 
 def test_cli_budget_picks_the_cheapest_when_both_fit(tmp_path, monkeypatch, capsys):
-    import hw.estimate
+    import octofuzz.hw.estimate
 
     base = fake_estimate()  # plus 100 LUT per lane: 1 lane is the cheaper
     monkeypatch.setattr(
-        hw.estimate,
+        octofuzz.hw.estimate,
         "estimator",
         lambda spec, **kw: (
             lambda config: {**base(config), "lut": base(config)["lut"] + 100 * config.lanes}

@@ -6,12 +6,11 @@ import tomllib
 
 import pytest
 import tomli_w
-
-from golden.errors import ConfigError
-from golden.fixed import build_constants, load_fixed_config
-from golden.fixed.config import CONFIG_DIR
-from golden.qformat import QFormat
-from golden.spec_loader import load_spec
+from octofuzz.golden.errors import ConfigError
+from octofuzz.golden.fixed import build_constants, load_fixed_config
+from octofuzz.golden.fixed.config import CONFIG_DIR
+from octofuzz.golden.qformat import QFormat
+from octofuzz.golden.spec_loader import load_spec
 
 SPEC = load_spec("paper")
 
@@ -81,7 +80,7 @@ def test_numerator_overflow_refused(tmp_path):
 
 def test_centroid_bounds_are_sound():
     # the worst cases the widths are checked against really bound the accumulators
-    from golden.fixed import model_for
+    from octofuzz.golden.fixed import model_for
 
     model = model_for(SPEC, "paper-q8")
     x = [[a, b] for a in range(-128, 128, 3) for b in range(-128, 128, 5)]

@@ -8,18 +8,17 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import tomli_w
-
-from golden.fixed import FixedModel, evaluate_fixed, model_for
-from golden.fixed.config import CONFIG_DIR
-from golden.reference import infer
-from golden.spec_loader import load_spec
+from octofuzz.golden.fixed import FixedModel, evaluate_fixed, model_for
+from octofuzz.golden.fixed.config import CONFIG_DIR
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec_loader import load_spec
 
 SPEC = load_spec("paper")
 PL = SPEC.outputs[0].set_index("PL")
 
 
 def _half_up(v: Fraction) -> int:
-    """Nearest integer, ties away from zero (independent of golden.qformat)."""
+    """Nearest integer, ties away from zero (independent of octofuzz.golden.qformat)."""
     mag = abs(v)
     q = mag.numerator // mag.denominator
     q += 1 if 2 * (mag - q) >= 1 else 0

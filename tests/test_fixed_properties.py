@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-from golden.fixed import evaluate_fixed, model_for
-from golden.spec_loader import load_spec
+from octofuzz.golden.fixed import evaluate_fixed, model_for
+from octofuzz.golden.spec_loader import load_spec
 
 SPEC = load_spec("paper")
 CONFIGS = ["paper-q", "paper-q-wavg", "paper-q8", "paper-q8-wavg"]

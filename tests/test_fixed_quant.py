@@ -3,10 +3,10 @@
 
 import numpy as np
 import pytest
+from octofuzz.golden.fixed.quant import quant_errors
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec_loader import load_spec
 
-from golden.fixed.quant import quant_errors
-from golden.reference import infer
-from golden.spec_loader import load_spec
 from octofuzz.cli import main
 
 SPEC = load_spec("paper")
@@ -31,7 +31,7 @@ def test_statistics_against_direct_computation():
     report = quant_errors(SPEC, "paper-q8-wavg", points_per_input=21)
     g = np.linspace(-30, 30, 21)
     x = np.stack([m.ravel() for m in np.meshgrid(g, g, indexing="ij")], axis=1)
-    from golden.fixed import evaluate_fixed
+    from octofuzz.golden.fixed import evaluate_fixed
 
     cols = evaluate_fixed(SPEC, "paper-q8-wavg", x)
     err = np.abs(cols["dW2L"] - infer(SPEC, x).outputs[:, 3])

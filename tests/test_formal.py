@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: MIT
-"""The SymbiYosys runner (sim.formal) on designs small enough to know the answer by hand."""
+"""The SymbiYosys runner (octofuzz.sim.formal) on designs small enough to know the answer by
+hand."""
 
 from __future__ import annotations
 
 import pytest
-
-from sim.formal import FormalTask, run_task
+from octofuzz.sim.formal import FormalTask, run_task
 
 pytestmark = pytest.mark.xdist_group("formal")
 

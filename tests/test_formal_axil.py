@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""Formal proofs of the AXI4-Lite bus logic (sim.formal_axil) on the register map of the
+"""Formal proofs of the AXI4-Lite bus logic (octofuzz.sim.formal_axil) on the register map of the
 paper's wavg core: the register file proven by k-induction, its covers reached, the fuzzy
 bus top (core cut away) checked, and each of issue 14's three defects, planted back into the
 register file, failing its task with the property that names it."""
@@ -7,18 +7,17 @@ register file, failing its task with the property that names it."""
 from __future__ import annotations
 
 import pytest
-
-from hw.regmap import fuzzy_register_map
-from sim.formal import run_task
-from sim.formal_axil import regfile_tasks
+from octofuzz.hw.regmap import fuzzy_register_map
+from octofuzz.sim.formal import run_task
+from octofuzz.sim.formal_axil import regfile_tasks
 
 pytestmark = pytest.mark.xdist_group("formal")
 
 
 @pytest.fixture(scope="module")
 def paper_wavg():
-    from golden.fixed import build_constants, load_fixed_config
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.fixed import build_constants, load_fixed_config
+    from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec("paper")
     c = build_constants(spec, load_fixed_config("golden/configs/paper-q-wavg.toml", spec))
@@ -95,8 +94,8 @@ def test_each_planted_defect_fails_its_task(paper_wavg, plant, kind, names, tmp_
 
 
 def _top_tasks(c, rmap):
-    from hw.axil import AxiLiteFuzzy
-    from sim.formal_axil import top_tasks
+    from octofuzz.hw.axil import AxiLiteFuzzy
+    from octofuzz.sim.formal_axil import top_tasks
 
     return top_tasks(c, rmap, make_bus=lambda stub: AxiLiteFuzzy(core=stub, regmap=rmap), latency=5)
 

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""AXI4-Stream handshake properties (sim.formal_axis): the skid buffer and the AXI4-Stream
+"""AXI4-Stream handshake properties (octofuzz.sim.formal_axis): the skid buffer and the AXI4-Stream
 top of a wavg core (core cut away) keep the handshake rules and lose, repeat or
 reorder nothing; a buffer that drops a beat fails; no combinational path from the consumer's
 ready to the producer's ready, in the shipped tops with their real cores."""
@@ -10,10 +10,9 @@ import pytest
 from amaranth.hdl import Module, Signal
 from amaranth.lib import stream, wiring
 from amaranth.lib.wiring import In, Out
-
-from sim.formal import run_task
-from sim.formal_axil import flat_ports, formal_task
-from sim.formal_axis import comb_paths, skid_tasks, stream_checks, stream_top_tasks
+from octofuzz.sim.formal import run_task
+from octofuzz.sim.formal_axil import flat_ports, formal_task
+from octofuzz.sim.formal_axis import comb_paths, skid_tasks, stream_checks, stream_top_tasks
 
 pytestmark = pytest.mark.xdist_group("formal")
 
@@ -110,7 +109,7 @@ def test_stream_top_covers(tiny_wavg_constants, tmp_path):
 
 
 def test_comb_path_check_sees_a_path_and_none_in_the_skid_buffer():
-    from hw.skid import SkidBuffer
+    from octofuzz.hw.skid import SkidBuffer
 
     assert comb_paths(PassThrough(), source="o__ready", sink="i__ready") != []
     assert comb_paths(SkidBuffer(shape=8), source="o__ready", sink="i__ready") == []
@@ -118,10 +117,10 @@ def test_comb_path_check_sees_a_path_and_none_in_the_skid_buffer():
 
 @pytest.mark.parametrize("config", ["paper-q-wavg", "paper-q"])
 def test_stream_top_ready_is_registered_with_the_real_core(config):
-    from golden.fixed import build_constants, load_fixed_config
-    from golden.spec_loader import load_spec
-    from hw.axis import AxiStreamFuzzy
-    from hw.build import make_fuzzy_core
+    from octofuzz.golden.fixed import build_constants, load_fixed_config
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.hw.axis import AxiStreamFuzzy
+    from octofuzz.hw.build import make_fuzzy_core
 
     spec = load_spec("paper")
     c = build_constants(spec, load_fixed_config(f"golden/configs/{config}.toml", spec))

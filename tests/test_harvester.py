@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""golden.harvester: equations 1-2 on hand-worked cases, geometry, budget, spec errors, CLI."""
+"""octofuzz.harvester.model: equations 1-2 on hand-worked cases, geometry, budget, spec errors,
+CLI."""
 
 import json
 import math
@@ -7,9 +8,9 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from octofuzz.golden.errors import SpecError, UserError
+from octofuzz.harvester import model as h
 
-from golden import harvester as h
-from golden.errors import SpecError, UserError
 from octofuzz import cli
 
 PAPER_TOML = Path(h.BUILTIN_DIR) / "harvester-paper.toml"

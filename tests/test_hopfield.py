@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from golden.hopfield import (
+from octofuzz.golden.hopfield import (
     MODES,
     all_ternary_vectors,
     decode_ternary_codes,
@@ -21,7 +20,7 @@ from golden.hopfield import (
     recall_batch_raw,
     recall_float,
 )
-from golden.hopfield_spec import load_hopfield_spec, parse_hopfield_spec
+from octofuzz.golden.hopfield_spec import load_hopfield_spec, parse_hopfield_spec
 
 
 @pytest.fixture(scope="module")

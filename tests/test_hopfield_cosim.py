@@ -8,11 +8,10 @@ covers both modes. N = 3 and N = 8: all 3^N ternary inputs; N = 16: random input
 from __future__ import annotations
 
 import pytest
-
-from golden.hopfield_spec import load_hopfield_spec
-from hw.emit import emit_sv
-from hw.hopfield import build_hopfield_core
-from sim import runner
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.hw.emit import emit_sv
+from octofuzz.hw.hopfield import build_hopfield_core
+from octofuzz.sim import runner
 
 CASES = [
     ("hopfield-paper", "all"),
@@ -33,7 +32,7 @@ def test_hopfield_core_matches_golden(tmp_path, spec_name, vectors):
         name=core.default_name,
         sources=[sv],
         toplevel=core.default_name,
-        test_module="sim.tb_hopfield",
+        test_module="octofuzz.sim.tb_hopfield",
         build_args=["--output-split", "0"],
         extra_env={"OCTOFUZZ_HOPFIELD_SPEC": spec_name, "OCTOFUZZ_HOPFIELD_VECTORS": vectors},
     )
@@ -61,7 +60,7 @@ def test_bench_catches_a_core_that_differs_from_golden(tmp_path):
             name=core.default_name,
             sources=[sv],
             toplevel=core.default_name,
-            test_module="sim.tb_hopfield",
+            test_module="octofuzz.sim.tb_hopfield",
             build_args=["--output-split", "0"],
             extra_env={"OCTOFUZZ_HOPFIELD_SPEC": str(other), "OCTOFUZZ_HOPFIELD_VECTORS": "all"},
         )

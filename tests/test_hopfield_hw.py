@@ -9,11 +9,10 @@ against the golden model (fast, no Verilator build).
 import numpy as np
 import pytest
 from amaranth.sim import Simulator
-
-from golden.hopfield import all_ternary_vectors, encode_ternary, recall_batch_raw
-from golden.hopfield_spec import load_hopfield_spec, parse_hopfield_spec
-from hw.emit import emit_sv, sv_text
-from hw.hopfield import build_hopfield_core, core_layouts
+from octofuzz.golden.hopfield import all_ternary_vectors, encode_ternary, recall_batch_raw
+from octofuzz.golden.hopfield_spec import load_hopfield_spec, parse_hopfield_spec
+from octofuzz.hw.emit import emit_sv, sv_text
+from octofuzz.hw.hopfield import build_hopfield_core, core_layouts
 
 
 @pytest.fixture(scope="module")
@@ -91,7 +90,7 @@ def test_weights_and_ports_come_from_the_spec(paper):
 def test_vector_file_layouts_match_the_core(name):
     # golden/vectors writes board vectors for this core without importing hw/: its field
     # list must be the core's payload layout, field by field, LSB first.
-    from golden.vectors.layout import hopfield_layouts
+    from octofuzz.golden.vectors.layout import hopfield_layouts
 
     spec = load_hopfield_spec(name)
     pairs = zip(core_layouts(spec), hopfield_layouts(spec), strict=True)
@@ -167,7 +166,7 @@ def test_every_input_matches_golden(name, mode):
 
 @pytest.mark.parametrize("name", ["hopfield-paper", "hopfield-n16"])
 def test_emitted_sv_is_lint_clean(tmp_path, name):
-    from hw import checks
+    from octofuzz.hw import checks
 
     core = build_hopfield_core(load_hopfield_spec(name))
     sv = emit_sv(core, name=core.default_name, out_dir=tmp_path)

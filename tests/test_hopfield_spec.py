@@ -2,9 +2,8 @@
 """Hopfield spec loader: built-ins, and one-line errors naming the file and the field."""
 
 import pytest
-
-from golden.errors import SpecError
-from golden.hopfield_spec import builtin_hopfield_specs, load_hopfield_spec
+from octofuzz.golden.errors import SpecError
+from octofuzz.golden.hopfield_spec import builtin_hopfield_specs, load_hopfield_spec
 
 
 def test_builtins_listed_and_loadable():

@@ -6,11 +6,10 @@ import re
 import numpy as np
 from axil_sim import edge, read, reset, simulate, write
 from hw_fixtures import constants_for, write_tiny
-
-from golden.fixed import FixedModel
-from hw.axil import AxiLiteFuzzy
-from hw.build import make_fuzzy_core
-from hw.regmap import (
+from octofuzz.golden.fixed import FixedModel
+from octofuzz.hw.axil import AxiLiteFuzzy
+from octofuzz.hw.build import make_fuzzy_core
+from octofuzz.hw.regmap import (
     MAGIC,
     config_id,
     fuzzy_register_map,

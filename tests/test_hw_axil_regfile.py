@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""The AXI4-Lite register file (hw.axil_regfile) in the Amaranth simulator, on a small map
+"""The AXI4-Lite register file (octofuzz.hw.axil_regfile) in the Amaranth simulator, on a small map
 written here: every access type, narrow and unaligned accesses, unmapped words, reset, the
 event rule (hardware set wins) and each planted defect caught by the same checks."""
 
@@ -7,10 +7,9 @@ from __future__ import annotations
 
 import pytest
 from axil_sim import edge, read, reset, simulate, write
-
-from hw.axil_regfile import AxiLiteRegisterFile
-from hw.emit import sv_text
-from hw.regmap import Field, Register, RegisterMap
+from octofuzz.hw.axil_regfile import AxiLiteRegisterFile
+from octofuzz.hw.emit import sv_text
+from octofuzz.hw.regmap import Field, Register, RegisterMap
 
 MAP = RegisterMap(
     core="t",

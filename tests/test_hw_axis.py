@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""hw.axis: the tdata packing against tables written from the documented rule (not from the
+"""octofuzz.hw.axis: the tdata packing against tables written from the documented rule (not from the
 code), the stream top in the Amaranth simulator (bit positions, sign extension, tlast,
 throughput) and the absence of any combinational path from m_axis_tready to s_axis_tready.
 
@@ -12,12 +12,11 @@ from types import SimpleNamespace
 
 import pytest
 from amaranth.sim import Simulator
-
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.qformat import QFormat
-from golden.spec_loader import load_spec
-from hw.axis import AxiStreamFuzzy, stream_packing
-from hw.build import make_fuzzy_core
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.qformat import QFormat
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.hw.axis import AxiStreamFuzzy, stream_packing
+from octofuzz.hw.build import make_fuzzy_core
 
 OUTPUTS = ["dW1R", "dW1L", "dW2R", "dW2L", "dW3R", "dW3L", "dW4R", "dW4L"]
 

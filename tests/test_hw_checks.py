@@ -5,9 +5,8 @@ proofs that each check can fail and a hand-computed timing estimate."""
 
 import pytest
 from hw_fixtures import write_tiny
-
-from hw import checks
-from hw.build import build_rtl
+from octofuzz.hw import checks
+from octofuzz.hw.build import build_rtl
 
 
 @pytest.fixture(scope="module")

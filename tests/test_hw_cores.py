@@ -10,11 +10,10 @@ import pytest
 from amaranth.hdl import ClockDomain, Module
 from amaranth.sim import Simulator
 from hw_fixtures import constants_for, write_tiny
-
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from hw.build import make_fuzzy_core
-from hw.stream_sim import run_stream
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.hw.build import make_fuzzy_core
+from octofuzz.hw.stream_sim import run_stream
 
 
 def paper_constants(config):
@@ -153,7 +152,7 @@ def test_centroid_dense_front_end(monkeypatch):
     """The centroid core's folded dense front end (every rule, several per clock; used
     when the sparse windows do not apply) forced on paper-q8: exact, and it does not
     lower the throughput (its steps fit in the engine's initiation interval)."""
-    import hw.fuzzy_centroid as fc
+    import octofuzz.hw.fuzzy_centroid as fc
 
     monkeypatch.setattr(fc, "sparse_windows", lambda c: None)
     c = paper_constants("paper-q8")
@@ -228,7 +227,7 @@ def test_output_clamp_when_constants_exceed_the_range(config):
     output range (constants outside it) the RTL clamps exactly like the golden model."""
     import dataclasses
 
-    from hw.fuzzy_common import clamp_needed
+    from octofuzz.hw.fuzzy_common import clamp_needed
 
     c = paper_constants(config)
     n = len(c.output_names)

@@ -1,13 +1,12 @@
 # SPDX-License-Identifier: MIT
-"""Amaranth-simulator tests of hw.divider against Python's exact integer division."""
+"""Amaranth-simulator tests of octofuzz.hw.divider against Python's exact integer division."""
 
 import random
 from fractions import Fraction
 
 import pytest
 from amaranth.sim import Simulator
-
-from hw.divider import PipelinedDivider, RoundBitDivider
+from octofuzz.hw.divider import PipelinedDivider, RoundBitDivider
 
 
 def expected(n: int, d: int, rounding: str) -> int:

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""hw.emit: deterministic, portable SystemVerilog; SV-keyword port names refused."""
+"""octofuzz.hw.emit: deterministic, portable SystemVerilog; SV-keyword port names refused."""
 
 import json
 import os
@@ -12,8 +12,7 @@ from amaranth.hdl import Module
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 from hw_fixtures import write_tiny
-
-from hw.emit import emit_sv, sv_text
+from octofuzz.hw.emit import emit_sv, sv_text
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -22,8 +21,8 @@ import sys
 from pathlib import Path
 sys.path[:0] = [{repo!r}, {tests!r}]
 from hw_fixtures import constants_for, write_tiny
-from hw.build import make_fuzzy_core
-from hw.emit import emit_sv
+from octofuzz.hw.build import make_fuzzy_core
+from octofuzz.hw.emit import emit_sv
 here = Path.cwd()
 spec, cfg = write_tiny(here / "in", arch="wavg")
 emit_sv(make_fuzzy_core(constants_for(spec.relative_to(here), cfg.relative_to(here))),
@@ -79,8 +78,7 @@ def test_module_name_must_be_an_identifier():
 
 def test_one_flat_module_with_a_nontransparent_rom(tmp_path):
     from hw_fixtures import constants_for
-
-    from hw.build import make_fuzzy_core
+    from octofuzz.hw.build import make_fuzzy_core
 
     # a don't-care antecedent keeps the dense membership ROM (all sets of the input per word)
     c = constants_for(*write_tiny(tmp_path, arch="centroid", dont_care=True))
@@ -93,7 +91,7 @@ def test_one_flat_module_with_a_nontransparent_rom(tmp_path):
 
 
 def test_manifest_has_hashes_and_no_absolute_paths(tmp_path, monkeypatch):
-    from hw.build import build_rtl
+    from octofuzz.hw.build import build_rtl
 
     spec, cfg = write_tiny(tmp_path / "in", arch="wavg")
     monkeypatch.chdir(tmp_path)

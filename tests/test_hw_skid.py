@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""hw.skid.SkidBuffer in the Amaranth simulator: order kept under random valid/ready,
+"""octofuzz.hw.skid.SkidBuffer in the Amaranth simulator: order kept under random valid/ready,
 one payload per clock without backpressure, no combinational path between the two sides.
 
 The reference is the obvious one: a stream register loses and repeats nothing, so the payloads
@@ -12,9 +12,8 @@ import re
 import pytest
 from amaranth.hdl import ClockDomain, Module
 from amaranth.sim import Simulator
-
-from hw.emit import sv_text
-from hw.skid import SkidBuffer
+from octofuzz.hw.emit import sv_text
+from octofuzz.hw.skid import SkidBuffer
 
 WIDTH = 12
 

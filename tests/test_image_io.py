@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""golden/vision/image_io.py: an image header's claimed size is refused before decoding."""
+"""vision/image_io.py: an image header's claimed size is refused before decoding."""
 
 from __future__ import annotations
 
@@ -9,9 +9,8 @@ import zlib
 import cv2
 import numpy as np
 import pytest
-
-from golden.errors import UserError
-from golden.vision.image_io import read_bgr
+from octofuzz.golden.errors import UserError
+from octofuzz.vision.image_io import read_bgr
 
 
 def _png_claiming(width: int, height: int) -> bytes:
@@ -40,9 +39,9 @@ def test_a_tiny_png_claiming_100000_squared_is_refused_before_decoding(tmp_path)
 
 
 def test_a_claimed_size_beyond_the_memory_is_refused_naming_it(tmp_path, monkeypatch):
-    import golden.memory
+    import octofuzz.golden.memory
 
-    monkeypatch.setattr(golden.memory, "available_bytes", lambda: 1 << 30)
+    monkeypatch.setattr(octofuzz.golden.memory, "available_bytes", lambda: 1 << 30)
     path = tmp_path / "big.png"
     path.write_bytes(_png_claiming(8000, 8000))
     with pytest.raises(UserError) as err:

@@ -6,9 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import skfuzzy as fuzz
-
-from golden.membership import grid_memberships, membership, output_grid
-from golden.spec import FuzzySet, Variable
+from octofuzz.golden.membership import grid_memberships, membership, output_grid
+from octofuzz.golden.spec import FuzzySet, Variable
 
 X = np.concatenate([np.linspace(-12, 12, 4801), [-10, -5, -2, 0, 3, 7, 10]])
 

@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from sim import runner
-from sim.mexhat_cosim import generated_frames, run_mexhat_cosim
+from octofuzz.sim import runner
+from octofuzz.vision.mexhat_cosim import generated_frames, run_mexhat_cosim
 
 WIDTH, HEIGHT = 64, 48
 pytestmark = pytest.mark.xdist_group("cosim-mexhat")
@@ -35,7 +34,7 @@ def test_whole_generated_frames_match_golden(tmp_path):
 
 def test_bench_catches_a_core_that_differs_from_golden(tmp_path, monkeypatch):
     # the same RTL (scales 1.5, 3, 6) checked against the model of scales 1.5, 3, 5
-    import sim.mexhat_cosim as cosim
+    import octofuzz.vision.mexhat_cosim as cosim
 
     real = cosim.runner.run_cocotb
 

@@ -1,14 +1,14 @@
 # SPDX-License-Identifier: MIT
-"""hw.mexhat: parameters, ports and the plan (the RTL itself is checked in test_mexhat_cosim)."""
+"""octofuzz.hw.mexhat: parameters, ports and the plan (the RTL itself is checked in
+test_mexhat_cosim)."""
 
 from __future__ import annotations
 
 import pytest
 from amaranth.lib import wiring
-
-from golden.vision.mexhat_fixed import mexhat_constants
-from hw.build import parse_frame_size
-from hw.mexhat import MexhatCore, render_axis_video_top
+from octofuzz.golden.mexhat_fixed import mexhat_constants
+from octofuzz.hw.build import parse_frame_size
+from octofuzz.hw.mexhat import MexhatCore, render_axis_video_top
 
 C = mexhat_constants()
 

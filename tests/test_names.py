@@ -8,9 +8,8 @@ import textwrap
 from types import SimpleNamespace
 
 import pytest
-
-from golden.errors import SpecError
-from golden.names import (
+from octofuzz.golden.errors import SpecError
+from octofuzz.golden.names import (
     FIXED_NAMES,
     RESERVED_WORDS,
     SV_KEYWORDS,
@@ -18,7 +17,7 @@ from golden.names import (
     clean_identifier,
     generated_names,
 )
-from golden.spec_loader import spec_from_mapping
+from octofuzz.golden.spec_loader import spec_from_mapping
 
 # C11 6.4.1 keywords, transcribed from the standard (not from golden/names.py).
 C11_KEYWORDS = """auto break case char const continue default do double else enum extern
@@ -135,15 +134,14 @@ def test_the_policy_covers_every_name_the_generators_make():
     """Every CSV column, payload field, SV port, register flag and log column generated for
     the paper spec is a variable's name or one the policy knows it generates."""
     import numpy as np
-
-    from golden.fixed import build_constants, evaluate_fixed, load_fixed_config
-    from golden.reference import evaluate_reference
-    from golden.spec_loader import load_spec
-    from golden.vectors import VectorParams, generate
-    from golden.vectors.writers import render_csv
-    from hw.fuzzy_common import stream_signature
-    from hw.regmap import fuzzy_register_map
-    from sim.closed_loop_controllers import FuzzyFixedController
+    from octofuzz.flight.controllers import FuzzyFixedController
+    from octofuzz.golden.fixed import build_constants, evaluate_fixed, load_fixed_config
+    from octofuzz.golden.reference import evaluate_reference
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.golden.vectors import VectorParams, generate
+    from octofuzz.golden.vectors.writers import render_csv
+    from octofuzz.hw.fuzzy_common import stream_signature
+    from octofuzz.hw.regmap import fuzzy_register_map
 
     spec = load_spec("paper")
     config = load_fixed_config("paper-q", spec)
@@ -169,7 +167,7 @@ def test_the_policy_covers_every_name_the_generators_make():
 
 
 def test_fis_names_are_cleaned_then_checked(tmp_path):
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.spec_loader import load_spec
 
     fis = textwrap.dedent(
         """\

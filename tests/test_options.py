@@ -6,8 +6,8 @@ import argparse
 import os
 
 import pytest
+from octofuzz.golden import memory
 
-from golden import memory
 from octofuzz import options
 
 

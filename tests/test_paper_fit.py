@@ -5,9 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from golden.paper_fit import fit_spec, fit_table4, plausibility, shapes_from
-from golden.paper_numbers import (
+from octofuzz.explore.paper_fit import fit_spec, fit_table4, plausibility, shapes_from
+from octofuzz.golden.paper_numbers import (
     FIGURE5_VARIANTS,
     TABLE3_RANGES,
     TABLE4_RPM,
@@ -15,7 +14,7 @@ from golden.paper_numbers import (
     table4_rows,
     variant_spec,
 )
-from golden.spec_loader import load_spec
+from octofuzz.golden.spec_loader import load_spec
 
 
 @pytest.fixture(scope="module")

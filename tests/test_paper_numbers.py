@@ -4,10 +4,10 @@
 from __future__ import annotations
 
 import numpy as np
+from octofuzz.golden.paper_numbers import FIGURE5_VARIANTS, TABLE4_RPM, variant_spec
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec_loader import load_spec
 
-from golden.paper_numbers import FIGURE5_VARIANTS, TABLE4_RPM, variant_spec
-from golden.reference import infer
-from golden.spec_loader import load_spec
 from octofuzz.cli import main
 
 

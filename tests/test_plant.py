@@ -8,8 +8,7 @@ import math
 
 import numpy as np
 import pytest
-
-from sim.plant import ROTOR_NAMES, G, Plant, PlantParams, rpm_to_rad_s, slosh_pendulum
+from octofuzz.flight.plant import ROTOR_NAMES, G, Plant, PlantParams, rpm_to_rad_s, slosh_pendulum
 
 
 def test_mass_is_table1_itemised_plus_10_litres():

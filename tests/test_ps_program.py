@@ -15,11 +15,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from golden.vectors import VectorParams, generate, write_vector_set
-from hw.ps_binding import write_ps_headers
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.golden.vectors import VectorParams, generate, write_vector_set
+from octofuzz.hw.ps_binding import write_ps_headers
 
 ROOT = Path(__file__).resolve().parents[1]
 PS = ROOT / "vectors" / "ps"

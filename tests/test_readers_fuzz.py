@@ -22,9 +22,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from octofuzz.golden.errors import UserError
 from readers_fixtures import CONFIG, CSV, FIS, SPEC
-
-from golden.errors import UserError
 
 _EXAMPLES = os.environ.get("OCTOFUZZ_FUZZ_EXAMPLES")
 
@@ -136,7 +135,7 @@ def refused_or_valid(call, label: str):
 
 def _finite_outputs(spec) -> None:
     """A spec that loads evaluates to finite outputs at its range ends and middle."""
-    from golden.reference import infer
+    from octofuzz.golden.reference import infer
 
     points = np.array(
         [
@@ -154,7 +153,7 @@ def _finite_outputs(spec) -> None:
 
 def _load_spec_file(path: Path, data: bytes) -> None:
     """Write ``data`` to ``path`` and load it as a spec: refused, or finite outputs."""
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.spec_loader import load_spec
 
     path.write_bytes(data)
     spec = refused_or_valid(lambda: load_spec(path), str(path))
@@ -174,7 +173,7 @@ def test_spec_toml_bytes(tmp_path, data):
 @fuzz_settings(300)
 @given(doc=doc_mutations(SPEC_DOC, allow_none=False))
 def test_spec_toml_documents(doc):
-    from golden.spec_loader import spec_from_mapping
+    from octofuzz.golden.spec_loader import spec_from_mapping
 
     spec = refused_or_valid(lambda: spec_from_mapping(doc, label="m.toml"), "m.toml")
     if spec is not None:
@@ -232,7 +231,7 @@ def test_fis(tmp_path, data):
     )
 )
 def test_csv(tmp_path, data):
-    from golden.csv_io import read_columns
+    from octofuzz.golden.csv_io import read_columns
 
     path = tmp_path / "in.csv"
     path.write_bytes(data)
@@ -248,7 +247,7 @@ CONFIG_DOC = tomllib.loads(CONFIG)
 
 @pytest.fixture(scope="module")
 def small_spec(tmp_path_factory):
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.spec_loader import load_spec
 
     path = tmp_path_factory.mktemp("spec") / "s.toml"
     path.write_text(SPEC)
@@ -258,7 +257,7 @@ def small_spec(tmp_path_factory):
 @fuzz_settings(150)
 @given(data=byte_mutations(CONFIG.encode()))
 def test_fixed_config_bytes(tmp_path, small_spec, data):
-    from golden.fixed import load_fixed_config
+    from octofuzz.golden.fixed import load_fixed_config
 
     path = tmp_path / "q.toml"
     path.write_bytes(data)
@@ -268,8 +267,8 @@ def test_fixed_config_bytes(tmp_path, small_spec, data):
 @fuzz_settings(200)
 @given(doc=doc_mutations(CONFIG_DOC, allow_none=False))
 def test_fixed_config_documents(small_spec, doc):
-    from golden.fixed.config import parse_fixed_config
-    from golden.fixed.constants import build_constants
+    from octofuzz.golden.fixed.config import parse_fixed_config
+    from octofuzz.golden.fixed.constants import build_constants
 
     def load():
         config = parse_fixed_config(doc, small_spec, label="q.toml")
@@ -284,7 +283,7 @@ def test_fixed_config_documents(small_spec, doc):
 
 @pytest.fixture(scope="module")
 def vector_set(tmp_path_factory):
-    from golden.vectors import VectorParams, generate, write_vector_set
+    from octofuzz.golden.vectors import VectorParams, generate, write_vector_set
 
     out = tmp_path_factory.mktemp("set") / "vs"
     write_vector_set(generate(VectorParams("fuzzy", "paper", "paper-q", "random", 4, 3)), out)
@@ -296,7 +295,7 @@ def vector_set(tmp_path_factory):
 def test_manifest(tmp_path, vector_set, data):
     """Mutated manifests: load_manifest refuses or returns a document the schema allows, and
     the commands that read it back (ps / selftest hash checks) refuse in one line."""
-    from golden.vectors import check_recorded_hashes, load_manifest
+    from octofuzz.golden.vectors import check_recorded_hashes, load_manifest
 
     base = json.loads((vector_set / "manifest.json").read_text())
     if data.draw(st.booleans()):
@@ -318,7 +317,7 @@ def test_manifest(tmp_path, vector_set, data):
 
 def test_the_committed_sets_pass_the_schema_and_their_hashes():
     """Sanity of the fuzzer's base: the committed sets load as they are."""
-    from golden.vectors import check_recorded_hashes, load_manifest
+    from octofuzz.golden.vectors import check_recorded_hashes, load_manifest
 
     for name in ("paper-q", "hopfield-paper"):
         d = Path(__file__).resolve().parent.parent / "vectors" / name

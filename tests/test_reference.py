@@ -8,11 +8,10 @@ import itertools
 
 import numpy as np
 import pytest
+from octofuzz.golden.reference import fast_path_applies, infer
+from octofuzz.golden.spec import FisSpec, FuzzySet, Rule, Variable
+from octofuzz.golden.spec_loader import load_spec, validate_spec
 from test_reference_oracle import random_inputs, random_spec
-
-from golden.reference import fast_path_applies, infer
-from golden.spec import FisSpec, FuzzySet, Rule, Variable
-from golden.spec_loader import load_spec, validate_spec
 
 
 def test_paper_hand_worked_points():

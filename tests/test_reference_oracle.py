@@ -14,13 +14,12 @@ import itertools
 import types
 
 import numpy as np
+import octofuzz.golden.reference as reference
 import pytest
 import skfuzzy as fuzz
-
-import golden.reference as reference
-from golden.reference import infer
-from golden.spec import FisSpec, FuzzySet, Rule, Variable
-from golden.spec_loader import load_spec
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec import FisSpec, FuzzySet, Rule, Variable
+from octofuzz.golden.spec_loader import load_spec
 
 TOL = 1e-4  # of each output's range
 

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""golden.quant_report + ``octofuzz report quant`` + hw.estimate's cache (synthesis faked).
+"""octofuzz.explore.quant_report + ``octofuzz report quant`` + octofuzz.hw.estimate's cache
+(synthesis faked).
 
 Small grids only; the 601 x 601 numbers themselves are octofuzz quant's (tests/test_fixed_quant).
 """
@@ -9,16 +10,16 @@ import re
 from types import SimpleNamespace
 
 import numpy as np
+import octofuzz.explore.quant_report.hopfield_check as hc
 import pytest
+from octofuzz.explore.quant_report import build_quant_report, write_quant_report
+from octofuzz.explore.quant_report.field import error_field
+from octofuzz.golden.fixed import evaluate_fixed, load_fixed_config
+from octofuzz.golden.fixed.quant import quant_errors
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec_loader import load_spec
 
-import golden.quant_report.hopfield_check as hc
-from golden.fixed import evaluate_fixed, load_fixed_config
-from golden.fixed.quant import quant_errors
-from golden.hopfield_spec import load_hopfield_spec
-from golden.quant_report import build_quant_report, write_quant_report
-from golden.quant_report.field import error_field
-from golden.reference import infer
-from golden.spec_loader import load_spec
 from octofuzz.cli import main
 
 SPEC = load_spec("paper")
@@ -193,7 +194,7 @@ def test_cli_report_user_errors(tmp_path, capsys):
 
 
 def test_estimate_cache(tmp_path):
-    from hw.estimate import estimate_core, estimate_key
+    from octofuzz.hw.estimate import estimate_core, estimate_key
 
     calls = []
 

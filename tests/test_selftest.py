@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""Self-test wrapper (hw.selftest) in the Amaranth simulator: pass, planted mismatches at
+"""Self-test wrapper (octofuzz.hw.selftest) in the Amaranth simulator: pass, planted mismatches at
 indices chosen here, restart, the fuzzy cores' flat ports, and refusals."""
 
 from __future__ import annotations
@@ -8,15 +8,14 @@ import shutil
 
 import pytest
 from amaranth.sim import Simulator
-
-from golden.errors import InputDataError
-from golden.fixed import build_constants, load_fixed_config
-from golden.hopfield_spec import load_hopfield_spec
-from golden.spec_loader import load_spec
-from golden.vectors import VectorParams, generate, write_vector_set
-from hw.build import make_fuzzy_core
-from hw.hopfield import build_hopfield_core
-from hw.selftest import NO_FAIL, SelfTest, load_vectors, selftest_register_map
+from octofuzz.golden.errors import InputDataError
+from octofuzz.golden.fixed import build_constants, load_fixed_config
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.golden.vectors import VectorParams, generate, write_vector_set
+from octofuzz.hw.build import make_fuzzy_core
+from octofuzz.hw.hopfield import build_hopfield_core
+from octofuzz.hw.selftest import NO_FAIL, SelfTest, load_vectors, selftest_register_map
 
 
 @pytest.fixture(scope="module")
@@ -191,8 +190,8 @@ def test_register_map_offsets_and_constants(hopfield_set):
 
 
 def test_emitted_selftest_rtl_is_lint_clean(hopfield_set, tmp_path):
-    from hw.checks import pyslang_compile, verilator_lint
-    from hw.selftest import selftest_for_set
+    from octofuzz.hw.checks import pyslang_compile, verilator_lint
+    from octofuzz.hw.selftest import selftest_for_set
 
     paths = selftest_for_set(hopfield_set, tmp_path)
     assert paths["waivers"].name == "octofuzz_selftest_hopfield_paper_regs.vlt"

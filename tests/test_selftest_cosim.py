@@ -15,13 +15,12 @@ import hashlib
 import importlib.metadata
 
 import pytest
-
-from golden.hopfield_spec import load_hopfield_spec
-from golden.vectors import VectorParams, generate, write_vector_set
-from hw.hopfield import build_hopfield_core
-from hw.selftest import load_vectors, selftest_register_map, write_selftest_rtl
-from sim import runner
-from sim.axil_cosim import SELFTEST_MAGIC, bus_config, read_trace
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.golden.vectors import VectorParams, generate, write_vector_set
+from octofuzz.hw.hopfield import build_hopfield_core
+from octofuzz.hw.selftest import load_vectors, selftest_register_map, write_selftest_rtl
+from octofuzz.sim import runner
+from octofuzz.sim.axil_cosim import SELFTEST_MAGIC, bus_config, read_trace
 
 CORRUPT_INDEX, CORRUPT_BIT = 37, 7
 
@@ -62,7 +61,7 @@ def test_selftest_passes_and_reports_the_corrupted_index(tmp_path):
         name=name,
         sources=[paths["inner"], paths["top"]],
         toplevel=name,
-        test_module=["sim.tb_selftest", "sim.tb_axil_bus"],
+        test_module=["octofuzz.sim.tb_selftest", "octofuzz.sim.tb_axil_bus"],
         extra_env={
             "OCTOFUZZ_ST_COUNT": "54",
             "OCTOFUZZ_ST_VECTORS_ID": expected_id,

@@ -1,13 +1,12 @@
 # SPDX-License-Identifier: MIT
-"""sim.fuzzy_vectors: the directed, random and exhaustive input sets (checked by hand)."""
+"""octofuzz.sim.fuzzy_vectors: the directed, random and exhaustive input sets (checked by hand)."""
 
 from __future__ import annotations
 
 import numpy as np
-
-from golden.qformat import QFormat
-from golden.spec_loader import load_spec
-from sim.fuzzy_vectors import (
+from octofuzz.golden.qformat import QFormat
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.fuzzy_vectors import (
     critical_values_raw,
     exhaustive_chunks,
     exhaustive_count,

@@ -1,14 +1,13 @@
 # SPDX-License-Identifier: MIT
-"""sim.harness: batched Verilator C++ streaming on the toy adder, exhaustive 2 x 8 bits."""
+"""octofuzz.sim.harness: batched Verilator C++ streaming on the toy adder, exhaustive 2 x 8 bits."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from hw.emit import emit_sv
-from sim.harness import Layout, build_stream_harness, run_stream_harness
-from sim.toy_adder import StreamAdder
+from octofuzz.hw.emit import emit_sv
+from octofuzz.sim.harness import Layout, build_stream_harness, run_stream_harness
+from octofuzz.sim.toy_adder import StreamAdder
 
 pytestmark = pytest.mark.xdist_group("cosim-toy")
 

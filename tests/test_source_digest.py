@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
-"""golden.source_digest: the key follows every source byte, file name and (recursive) subfolder."""
+"""octofuzz.golden.source_digest: the key follows every source byte, file name and (recursive)
+subfolder."""
 
-from golden.source_digest import python_sources_digest
+from octofuzz.golden.source_digest import python_sources_digest
 
 
 def test_digest_follows_the_sources(tmp_path):

@@ -6,10 +6,9 @@ from __future__ import annotations
 import textwrap
 
 import pytest
-
-from golden.errors import SpecError
-from golden.spec_loader import load_spec, spec_from_mapping
-from golden.spec_toml import dumps_spec
+from octofuzz.golden.errors import SpecError
+from octofuzz.golden.spec_loader import load_spec, spec_from_mapping
+from octofuzz.golden.spec_toml import dumps_spec
 
 # Table 2 of the paper, copied verbatim from shared/paper.md (the expectation of the transcription).
 TABLE_2 = """
@@ -309,7 +308,7 @@ def test_the_example_in_docs_loads(tmp_path):
 
 
 def test_builtin_names_are_the_fuzzy_specs_only():
-    from golden.spec_loader import builtin_names
+    from octofuzz.golden.spec_loader import builtin_names
 
     names = builtin_names()
     assert {"paper", "paper-rate"} <= set(names)

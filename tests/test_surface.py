@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from octofuzz.explore.surface import control_surface
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec_loader import load_spec
 
-from golden.errors import UserError
-from golden.reference import infer
-from golden.spec_loader import load_spec
-from golden.surface import control_surface
 from octofuzz.cli import main
 
 

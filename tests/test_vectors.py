@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""Vector export (golden.vectors): file formats parsed by hand here and compared with the
+"""Vector export (octofuzz.golden.vectors): file formats parsed by hand here and compared with the
 golden models called directly; the paper's numbers (Table 4 input, Figure 10 decisions)."""
 
 from __future__ import annotations
@@ -14,10 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from golden.fixed import FixedModel, build_constants, load_fixed_config
-from golden.spec_loader import load_spec
-from golden.vectors import VectorParams, generate, write_vector_set
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.golden.vectors import VectorParams, generate, write_vector_set
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "golden" / "configs" / "paper-q.toml"

@@ -8,8 +8,8 @@ import json
 from pathlib import Path
 
 import pytest
+from octofuzz.golden.vectors import verify_vector_set
 
-from golden.vectors import verify_vector_set
 from octofuzz.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -9,8 +9,8 @@ import shutil
 from pathlib import Path
 
 import pytest
+from octofuzz.golden.vectors import VectorParams, generate, verify_vector_set, write_vector_set
 
-from golden.vectors import VectorParams, generate, verify_vector_set, write_vector_set
 from octofuzz.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -198,10 +198,9 @@ def test_expected_words_are_recomputed_from_the_files_inputs(tmp_path):
     import dataclasses
 
     import numpy as np
-
-    from golden.fixed import model_for
-    from golden.spec_loader import load_spec
-    from golden.vectors.sets import fuzzy_expected_raw
+    from octofuzz.golden.fixed import model_for
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.golden.vectors.sets import fuzzy_expected_raw
 
     vs = generate(VectorParams("fuzzy", "paper", str(CONFIG), "random", 30, 5))
     x = np.flipud(vs.inputs_raw).copy()

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""golden.vision.mexhat_fixed: the integer Mexican hat against a naive model and the float one."""
+"""octofuzz.golden.mexhat_fixed: the integer Mexican hat against a naive model and the float one."""
 
 from __future__ import annotations
 
@@ -9,17 +9,17 @@ import math
 import cv2
 import numpy as np
 import pytest
-
-from golden.vision.dataset import draw_curb_scene
-from golden.vision.image_io import to_gray
-from golden.vision.mexhat_fixed import (
+from octofuzz.golden.mexhat_fixed import (
     isqrt_raw,
     mexhat_constants,
     mexhat_fixed_raw,
     to_pixels_raw,
 )
-from golden.vision.params import DEFAULT_PARAMS
-from golden.vision.prepare import _gaussian_1d, mexican_hat
+from octofuzz.vision.dataset import draw_curb_scene
+from octofuzz.vision.image_io import to_gray
+from octofuzz.vision.params import DEFAULT_PARAMS
+from octofuzz.vision.prepare import _gaussian_1d, mexican_hat
+
 from octofuzz.cli import main
 
 C = mexhat_constants()

@@ -3,11 +3,10 @@
 
 import numpy as np
 import pytest
-
-from golden.vision.dataset import draw_curb_scene
-from golden.vision.evaluate import match_blocks, score_image
-from golden.vision.pipeline import analyse_image
-from golden.vision.prepare import gabor_pca, mexican_hat
+from octofuzz.vision.dataset import draw_curb_scene
+from octofuzz.vision.evaluate import match_blocks, score_image
+from octofuzz.vision.pipeline import analyse_image
+from octofuzz.vision.prepare import gabor_pca, mexican_hat
 
 SCENES = [
     # (seed, index, overrides)

@@ -1,13 +1,12 @@
 # SPDX-License-Identifier: MIT
-"""The realistic kerb generator (golden/vision/realistic.py): reproducible, labels consistent
+"""The realistic kerb generator (vision/realistic.py): reproducible, labels consistent
 with the image geometry, every condition drawn."""
 
 import cv2
 import numpy as np
 import pytest
-
-from golden.vision.evaluate import inside
-from golden.vision.realistic import draw_realistic_scene
+from octofuzz.vision.evaluate import inside
+from octofuzz.vision.realistic import draw_realistic_scene
 
 W, H = 480, 270
 

@@ -3,10 +3,9 @@
 
 import numpy as np
 import pytest
-
-from golden.vision.decide import decide_blocks
-from golden.vision.params import DEFAULT_PARAMS
-from golden.vision.segment import find_limits, ternary_value
+from octofuzz.vision.decide import decide_blocks
+from octofuzz.vision.params import DEFAULT_PARAMS
+from octofuzz.vision.segment import find_limits, ternary_value
 
 # Figure 8, pixel values as printed, segments left to right.
 FIG8_LEFT = [1, 0.2, 0.1, 0.5, 0.3, 0.7, 0.6, 0.4, 0.23, 0.7, 0.1]
@@ -84,7 +83,7 @@ def test_documented_defaults_are_the_defaults():
     import dataclasses
     import re
 
-    from golden.vision.params import VisionParams
+    from octofuzz.vision.params import VisionParams
 
     doc = VisionParams.__doc__
     fields = {f.name: f.default for f in dataclasses.fields(VisionParams)}

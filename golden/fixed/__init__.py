@@ -9,7 +9,7 @@ Public API
 ``load_fixed_config(path, spec) -> FixedConfig``
     Parse and validate a fixed-point config TOML (``golden/configs/*.toml``;
     a bare name such as ``"paper-q"`` means the built-in file). Raises
-    ``golden.errors.ConfigError`` (``FILE: FIELD: reason``) for impossible
+    ``octofuzz.golden.errors.ConfigError`` (``FILE: FIELD: reason``) for impossible
     configs, including accumulators that could overflow for ``spec``.
 
 ``build_constants(spec, config) -> FixedConstants``
@@ -59,10 +59,10 @@ Public API
     flag) or the real value is (as in the float reference).
 """
 
-from golden.fixed.config import FixedConfig, RoundingModes, load_fixed_config
-from golden.fixed.constants import FixedConstants, build_constants
-from golden.fixed.evaluate import evaluate_fixed, model_for, quantize_inputs
-from golden.fixed.model import FixedModel, FixedResult
+from octofuzz.golden.fixed.config import FixedConfig, RoundingModes, load_fixed_config
+from octofuzz.golden.fixed.constants import FixedConstants, build_constants
+from octofuzz.golden.fixed.evaluate import evaluate_fixed, model_for, quantize_inputs
+from octofuzz.golden.fixed.model import FixedModel, FixedResult
 
 __all__ = [
     "FixedConfig",

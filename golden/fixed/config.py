@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: MIT
 """Fixed-point config TOML: loading and validation (schema in docs/fixed-point.md).
 
-Every refusal is a :class:`golden.errors.ConfigError` ``FILE: FIELD: reason``.
+Every refusal is a :class:`octofuzz.golden.errors.ConfigError` ``FILE: FIELD: reason``.
 Checks that need the constants (accumulator worst cases) run in
-:func:`golden.fixed.constants.build_constants`, which :func:`load_fixed_config` calls.
+:func:`octofuzz.golden.fixed.constants.build_constants`, which :func:`load_fixed_config` calls.
 """
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from golden.errors import ConfigError, shown_key
-from golden.qformat import MAX_WIDTH, ROUNDING_MODES, QFormat
-from golden.spec import FisSpec
+from octofuzz.golden.errors import ConfigError, shown_key
+from octofuzz.golden.qformat import MAX_WIDTH, ROUNDING_MODES, QFormat
+from octofuzz.golden.spec import FisSpec
 
 __all__ = [
     "ARCHITECTURES",
@@ -358,7 +358,7 @@ def load_fixed_config(path_or_name: str | Path | FixedConfig, spec: FisSpec) -> 
             f"{config.source}: config was validated for spec {config.spec_name!r}, "
             f"not {spec.name!r}"
         )
-    from golden.fixed.constants import build_constants  # checks accumulator worst cases
+    from octofuzz.golden.fixed.constants import build_constants  # checks accumulator worst cases
 
     build_constants(spec, config)
     return config

@@ -2,7 +2,7 @@
 """Every constant of the fixed-point datapath, computed once (docs/fixed-point.md, C1..C9).
 
 hw/ reads a :class:`FixedConstants` and never recomputes a number. The model
-(:class:`golden.fixed.model.FixedModel`) is built from the same object, so a
+(:class:`octofuzz.golden.fixed.model.FixedModel`) is built from the same object, so a
 planted error in one constant changes the golden bits (for the cosim's
 "the check can fail" test).
 """
@@ -14,18 +14,17 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-
-from golden.errors import ConfigError
-from golden.fixed.config import FixedConfig, RoundingModes
-from golden.fixed.exact_shapes import (
+from octofuzz.golden.errors import ConfigError
+from octofuzz.golden.fixed.config import FixedConfig, RoundingModes
+from octofuzz.golden.fixed.exact_shapes import (
     exact_grid,
     grid_membership_exact,
     membership_table,
     set_centroid_exact,
 )
-from golden.fixed.rounding import shift_right_round
-from golden.qformat import QFormat, round_fraction
-from golden.spec import FisSpec
+from octofuzz.golden.fixed.rounding import shift_right_round
+from octofuzz.golden.qformat import QFormat, round_fraction
+from octofuzz.golden.spec import FisSpec
 
 __all__ = ["FixedConstants", "build_constants"]
 
@@ -40,7 +39,8 @@ def _floor(v: Fraction) -> int:
 
 @dataclass(frozen=True, eq=False)
 class FixedConstants:
-    """Constants of one (spec, config) pair; field meanings in ``golden.fixed`` and the doc."""
+    """Constants of one (spec, config) pair; field meanings in ``octofuzz.golden.fixed`` and the
+    doc."""
 
     architecture: str
     spec_name: str

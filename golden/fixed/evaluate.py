@@ -6,12 +6,11 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-
-from golden.fixed.config import FixedConfig, load_fixed_config
-from golden.fixed.constants import build_constants
-from golden.fixed.model import FixedModel
-from golden.names import NO_RULE_FIRED, raw_name, saturated_name
-from golden.spec import FisSpec
+from octofuzz.golden.fixed.config import FixedConfig, load_fixed_config
+from octofuzz.golden.fixed.constants import build_constants
+from octofuzz.golden.fixed.model import FixedModel
+from octofuzz.golden.names import NO_RULE_FIRED, raw_name, saturated_name
+from octofuzz.golden.spec import FisSpec
 
 __all__ = ["quantize_inputs", "model_for", "evaluate_fixed"]
 

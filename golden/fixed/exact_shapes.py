@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: MIT
 """Membership functions and set centroids in exact rational arithmetic.
 
-Same conventions as :mod:`golden.membership` (scikit-fuzzy ``trimf``/``trapmf``
+Same conventions as :mod:`octofuzz.golden.membership` (scikit-fuzzy ``trimf``/``trapmf``
 edge rules, singletons on the nearest output sample, lower one on a tie), but
 evaluated with :class:`fractions.Fraction` for triangle, trapezoid and singleton
 so that mirror-image sets give mirror-image tables bit for bit. Gaussian and
-gbell are evaluated in float64 (:func:`golden.membership.membership`) and then
+gbell are evaluated in float64 (:func:`octofuzz.golden.membership.membership`) and then
 taken exactly.
 """
 
@@ -15,10 +15,9 @@ import math
 from fractions import Fraction
 
 import numpy as np
-
-from golden.membership import membership as float_membership
-from golden.qformat import round_fraction
-from golden.spec import FuzzySet, Variable
+from octofuzz.golden.membership import membership as float_membership
+from octofuzz.golden.qformat import round_fraction
+from octofuzz.golden.spec import FuzzySet, Variable
 
 __all__ = [
     "exact_membership",
@@ -84,7 +83,7 @@ def _ratio_trapezoid(x: int, a: int, b: int, c: int, d: int) -> tuple[int, int]:
 
 
 def _round_ratio(n: int, d: int, mode: str) -> int:
-    """``n / d`` (both >= 0) rounded as ``golden.qformat.round_fraction`` does."""
+    """``n / d`` (both >= 0) rounded as ``octofuzz.golden.qformat.round_fraction`` does."""
     q, r = divmod(n, d)
     if mode == "half-up":
         return q + (2 * r >= d)
@@ -139,7 +138,7 @@ def grid_points(var: Variable, samples: int) -> tuple[list[int], int]:
 
 def grid_membership_exact(var: Variable, samples: int, one: int, mode: str) -> list[list[int]]:
     """``round(mu_s(y_k) * one)`` as ``[k][s]`` on the exact output grid (singletons: nearest
-    sample, the lower one on a tie, as in :func:`golden.membership.grid_memberships`)."""
+    sample, the lower one on a tie, as in :func:`octofuzz.golden.membership.grid_memberships`)."""
     lo, hi = Fraction(var.lo), Fraction(var.hi)
     step = (hi - lo) / (samples - 1)
     nums, den = grid_points(var, samples)

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """The integer-only fuzzy controller model (docs/fixed-point.md), on int64 numpy arrays.
 
-:class:`FixedModel` is built from a :class:`~golden.fixed.constants.FixedConstants`
+:class:`FixedModel` is built from a :class:`~octofuzz.golden.fixed.constants.FixedConstants`
 object, so any constant can be overridden (``dataclasses.replace``) to plant an error.
 ``infer_raw`` is the fast path; ``infer_raw_naive`` follows the doc line by line and
 exists to check it.
@@ -12,10 +12,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from golden.fixed.centroid_tables import CentroidSums, implication
-from golden.fixed.constants import FixedConstants, build_constants
-from golden.fixed.rounding import divide_round, shift_right_round
+from octofuzz.golden.fixed.centroid_tables import CentroidSums, implication
+from octofuzz.golden.fixed.constants import FixedConstants, build_constants
+from octofuzz.golden.fixed.rounding import divide_round, shift_right_round
 
 __all__ = ["FixedResult", "FixedModel"]
 
@@ -33,7 +32,7 @@ class FixedResult:
 
 
 class FixedModel:
-    """Bit-accurate model of one (spec, config); see ``golden.fixed`` for the API."""
+    """Bit-accurate model of one (spec, config); see ``octofuzz.golden.fixed`` for the API."""
 
     def __init__(self, constants: FixedConstants):
         self.constants = constants
@@ -73,7 +72,7 @@ class FixedModel:
     @classmethod
     def from_spec(cls, spec, config) -> FixedModel:
         """Model from a spec and a config (path, built-in name or ``FixedConfig``)."""
-        from golden.fixed.config import load_fixed_config
+        from octofuzz.golden.fixed.config import load_fixed_config
 
         return cls(build_constants(spec, load_fixed_config(config, spec)))
 

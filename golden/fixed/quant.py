@@ -2,7 +2,7 @@
 """Quantisation error of the fixed model against the float reference (``octofuzz quant``).
 
 Error = fixed-point output (real value of the raw word) minus the float Mamdani reference
-(:func:`golden.reference.infer`) at the same REAL input, so input quantisation is included.
+(:func:`octofuzz.golden.reference.infer`) at the same REAL input, so input quantisation is included.
 Statistics per output over a dense grid of every input's range (both ends included) and
 at one named point (Table 4's for the ``paper`` spec).
 """
@@ -12,12 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from golden.errors import UserError
-from golden.fixed.evaluate import evaluate_fixed, model_for
-from golden.memory import require_grid_memory
-from golden.reference import infer
-from golden.spec import FisSpec
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.fixed.evaluate import evaluate_fixed, model_for
+from octofuzz.golden.memory import require_grid_memory
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec import FisSpec
 
 __all__ = [
     "PAPER_TABLE4_POINT",

@@ -8,8 +8,7 @@ zero), ``half-up`` (ties away from zero) or ``half-even``.
 from __future__ import annotations
 
 import numpy as np
-
-from golden.qformat import ROUNDING_MODES
+from octofuzz.golden.qformat import ROUNDING_MODES
 
 __all__ = ["shift_right_round", "divide_round"]
 

@@ -5,7 +5,7 @@ A vector file holds two word streams per vector: the *input* word (what is sent 
 core) and the *expected* word (the core's output payload, flags included). Each is a
 :class:`WordLayout`: fields in order, the first at bit 0. Signed fields are stored in
 two's complement of their width. The field names are the core's port / payload names,
-so :mod:`hw.selftest` can connect a memory word to a core field by field:
+so :mod:`octofuzz.hw.selftest` can connect a memory word to a core field by field:
 
 - fuzzy controller: input ``<input>`` (raw word in the input Q format);
   expected ``<output>`` (raw, output Q format), ``<input>_saturated``, ``no_rule_fired``;
@@ -20,9 +20,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-
-from golden.names import NO_RULE_FIRED, saturated_name
-from golden.qformat import QFormat
+from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
+from octofuzz.golden.qformat import QFormat
 
 __all__ = ["Field", "WordLayout", "fuzzy_layouts", "hopfield_layouts", "iterations_width"]
 
@@ -115,7 +114,8 @@ def _q_field(name: str, fmt: QFormat) -> Field:
 
 
 def fuzzy_layouts(constants) -> tuple[WordLayout, WordLayout]:
-    """(input, expected) layouts of a fuzzy core from :class:`golden.fixed.FixedConstants`."""
+    """(input, expected) layouts of a fuzzy core from
+    :class:`octofuzz.golden.fixed.FixedConstants`."""
     c = constants
     inputs = tuple(_q_field(n, f) for n, f in zip(c.input_names, c.input_formats, strict=True))
     outs = [_q_field(n, f) for n, f in zip(c.output_names, c.output_formats, strict=True)]

@@ -15,10 +15,10 @@ import os
 import platform
 from pathlib import Path
 
-from golden.atomic_write import write_bytes_atomic
-from golden.errors import UserError
-from golden.vectors.sets import VectorParams, VectorSet
-from golden.vectors.writers import FILE_FORMATS, FORMAT_VERSION, render_all
+from octofuzz.golden.atomic_write import write_bytes_atomic
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.vectors.sets import VectorParams, VectorSet
+from octofuzz.golden.vectors.writers import FILE_FORMATS, FORMAT_VERSION, render_all
 
 __all__ = [
     "MANIFEST",

@@ -1,12 +1,12 @@
 # SPDX-License-Identifier: MIT
 """The schema of ``manifest.json``: every key, its type and range, and the cross-field rules.
 
-:func:`validate_manifest` refuses a document that :func:`golden.vectors.manifest.build_manifest`
-could not have written, with one line ``FILE: FIELD: reason`` (``files[2].sha256``,
-``layout.inputs[0].width``). Written by hand rather than with ``jsonschema``: golden/ stays
-stdlib + numpy (DESIGN.md), and the rules that catch an edited manifest are cross-field
-(widths summing to ``inputs_width``, a Q format's width equal to its field's, unique file
-names, a config exactly for fuzzy sets), which JSON Schema cannot say.
+:func:`validate_manifest` refuses a document that
+:func:`octofuzz.golden.vectors.manifest.build_manifest` could not have written, with one line
+``FILE: FIELD: reason`` (``files[2].sha256``, ``layout.inputs[0].width``). Written by hand rather
+than with ``jsonschema``: golden/ stays stdlib + numpy (DESIGN.md), and the rules that catch an
+edited manifest are cross-field (widths summing to ``inputs_width``, a Q format's width equal to its
+field's, unique file names, a config exactly for fuzzy sets), which JSON Schema cannot say.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from __future__ import annotations
 import re
 from typing import Any
 
-from golden.errors import InputDataError, shown_key
-from golden.qformat import QFormat
+from octofuzz.golden.errors import InputDataError, shown_key
+from octofuzz.golden.qformat import QFormat
 
 __all__ = ["MAX_FIELD_WIDTH", "MAX_SEED", "validate_manifest"]
 
@@ -118,8 +118,8 @@ def _fields(ck: _Check, field: str, value: Any) -> int:
 
 def validate_manifest(doc: Any, path, *, generator: str, format_version: int) -> dict:
     """``doc`` if it is a manifest this octofuzz writes; else :class:`InputDataError`."""
-    from golden.vectors.sets import MAX_VECTORS
-    from golden.vectors.writers import FILE_NAMES
+    from octofuzz.golden.vectors.sets import MAX_VECTORS
+    from octofuzz.golden.vectors.writers import FILE_NAMES
 
     ck = _Check(path)
     if not isinstance(doc, dict) or doc.get("generator") != generator:

@@ -24,9 +24,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-
-from golden.errors import UserError
-from golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
 
 __all__ = [
     "MAX_VECTORS",
@@ -121,8 +120,8 @@ def fuzzy_inputs_raw(spec, constants, selection: str, count: int, seed: int) -> 
 
 
 def _fuzzy_model(params: VectorParams):
-    from golden.fixed import load_fixed_config, model_for
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.fixed import load_fixed_config, model_for
+    from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec(params.spec)
     config = load_fixed_config(params.config, spec)
@@ -149,7 +148,8 @@ def fuzzy_expected_raw(model, x_raw: np.ndarray) -> np.ndarray:
 
 
 def fuzzy_vector_set(params: VectorParams) -> VectorSet:
-    """Inputs + expected outputs and flags of the bit-accurate fixed model (golden.fixed)."""
+    """Inputs + expected outputs and flags of the bit-accurate fixed model
+    (octofuzz.golden.fixed)."""
     spec, config, model = _fuzzy_model(params)
     c = model.constants
     x = fuzzy_inputs_raw(spec, c, params.selection, params.count, params.seed)
@@ -172,9 +172,10 @@ def _mask_bits(mask: np.ndarray) -> np.ndarray:
 
 
 def hopfield_vector_set(params: VectorParams) -> VectorSet:
-    """Ternary inputs (both modes) + the integer Hopfield model's outputs (golden.hopfield)."""
-    from golden.hopfield import MODES, all_ternary_vectors, encode_ternary
-    from golden.hopfield_spec import load_hopfield_spec
+    """Ternary inputs (both modes) + the integer Hopfield model's outputs
+    (octofuzz.golden.hopfield)."""
+    from octofuzz.golden.hopfield import MODES, all_ternary_vectors, encode_ternary
+    from octofuzz.golden.hopfield_spec import load_hopfield_spec
 
     spec = load_hopfield_spec(params.spec)
     n = spec.neurons
@@ -223,7 +224,12 @@ def hopfield_expected_raw(spec, inputs_raw: np.ndarray) -> np.ndarray:
     """Expected field values (n, 6) of the integer Hopfield model for (vector code, mode)
     rows; an invalid 2-bit code (10) is read as 0 and sets ``input_invalid``, as the core
     does; a mode other than 0/1 is read from its low bit."""
-    from golden.hopfield import MODES, decode_ternary_codes, encode_ternary, recall_batch_raw
+    from octofuzz.golden.hopfield import (
+        MODES,
+        decode_ternary_codes,
+        encode_ternary,
+        recall_batch_raw,
+    )
 
     vectors, invalid = decode_ternary_codes(inputs_raw[:, 0].tolist(), spec.neurons)
     vectors = vectors.reshape(-1, spec.neurons)
@@ -248,7 +254,7 @@ def expected_raw_for(params: VectorParams, inputs_raw: np.ndarray) -> np.ndarray
     if params.kind == "fuzzy":
         _, _, model = _fuzzy_model(params)
         return fuzzy_expected_raw(model, inputs_raw)
-    from golden.hopfield_spec import load_hopfield_spec
+    from octofuzz.golden.hopfield_spec import load_hopfield_spec
 
     return hopfield_expected_raw(load_hopfield_spec(params.spec), inputs_raw)
 

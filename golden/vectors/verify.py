@@ -20,13 +20,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-
-from golden.errors import InputDataError, UserError
-from golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
-from golden.vectors.manifest import GENERATOR, MANIFEST, params_of
-from golden.vectors.schema import validate_manifest
-from golden.vectors.sets import expected_raw_for, generate
-from golden.vectors.writers import FILE_NAMES, FORMAT_VERSION, render_all
+from octofuzz.golden.errors import InputDataError, UserError
+from octofuzz.golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
+from octofuzz.golden.vectors.manifest import GENERATOR, MANIFEST, params_of
+from octofuzz.golden.vectors.schema import validate_manifest
+from octofuzz.golden.vectors.sets import expected_raw_for, generate
+from octofuzz.golden.vectors.writers import FILE_NAMES, FORMAT_VERSION, render_all
 
 __all__ = [
     "VerifyReport",
@@ -280,16 +279,16 @@ def _check_identity(report, mpath, manifest, data, explained) -> None:
 
 def _check_sources(report, mpath, manifest, params) -> bool:
     """The spec/config files the manifest names still hash to what it records."""
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.spec_loader import load_spec
 
     try:
         if params.kind == "fuzzy":
-            from golden.fixed import load_fixed_config
+            from octofuzz.golden.fixed import load_fixed_config
 
             spec = load_spec(params.spec)
             loaded = {"spec": spec, "config": load_fixed_config(params.config, spec)}
         else:
-            from golden.hopfield_spec import load_hopfield_spec
+            from octofuzz.golden.hopfield_spec import load_hopfield_spec
 
             loaded = {"spec": load_hopfield_spec(params.spec)}
     except UserError as exc:
@@ -432,14 +431,14 @@ def load_sources(
     if not _check_sources(report, mpath, manifest, params):
         raise InputDataError(report.problems[0])
     if params.kind == "fuzzy":
-        from golden.fixed import build_constants, load_fixed_config
-        from golden.spec_loader import load_spec
+        from octofuzz.golden.fixed import build_constants, load_fixed_config
+        from octofuzz.golden.spec_loader import load_spec
 
         fis = load_spec(params.spec)
         loaded = (manifest, fis, load_fixed_config(params.config, fis))
         want = fuzzy_layouts(build_constants(fis, loaded[2]))
     else:
-        from golden.hopfield_spec import load_hopfield_spec
+        from octofuzz.golden.hopfield_spec import load_hopfield_spec
 
         loaded = (manifest, load_hopfield_spec(params.spec), None)
         want = hopfield_layouts(loaded[1])

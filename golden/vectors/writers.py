@@ -24,10 +24,9 @@ import re
 import zipfile
 
 import numpy as np
-
-from golden.names import raw_name
-from golden.vectors.layout import Field, WordLayout
-from golden.vectors.sets import VectorSet
+from octofuzz.golden.names import raw_name
+from octofuzz.golden.vectors.layout import Field, WordLayout
+from octofuzz.golden.vectors.sets import VectorSet
 
 __all__ = [
     "FORMAT_VERSION",
@@ -207,7 +206,7 @@ def _csv_columns(
 
 def _ternary_columns(vs: VectorSet) -> tuple[list[str], list[list[str]]]:
     """Hopfield: the packed 2-bit codes of ``vector`` and ``state`` as -1/0/1 columns."""
-    from golden.hopfield import decode_ternary_codes
+    from octofuzz.golden.hopfield import decode_ternary_codes
 
     n = vs.input_layout.fields[0].width // 2
     x, _ = decode_ternary_codes(vs.inputs_raw[:, 0].tolist(), n)

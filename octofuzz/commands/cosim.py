@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from golden.errors import UserError
+from octofuzz.golden.errors import UserError
 from octofuzz.options import JOBS, SEED, integer
 
 __all__ = ["register", "run", "PAIRS_PER_S", "BYTES_PER_PAIR", "MAX_COUNT"]
@@ -19,11 +19,11 @@ MAX_COUNT = 10**9
 
 
 def run(args) -> int:
-    from golden.fixed import load_fixed_config
-    from golden.memory import require_memory
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.fixed import load_fixed_config
+    from octofuzz.golden.memory import require_memory
+    from octofuzz.golden.spec_loader import load_spec
     from octofuzz.progress import Progress, announce
-    from sim.fuzzy_verify import verify
+    from octofuzz.sim.fuzzy_verify import verify
 
     if args.exhaustive and args.count is not None:
         raise UserError("--count and --exhaustive: give one of them, not both")

@@ -57,9 +57,9 @@ def register(tree) -> None:
 
 
 def run_curb(args) -> int:
-    from golden.atomic_write import atomic_folder
-    from golden.vision.dataset import generate_dataset
+    from octofuzz.golden.atomic_write import atomic_folder
     from octofuzz.progress import Progress, announce
+    from octofuzz.vision.dataset import generate_dataset
 
     w, h = args.size
     # the realistic generator measured about the same (60 images 640x360: 6.3 s user)

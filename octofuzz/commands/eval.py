@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sys
 
-from golden.errors import UserError
+from octofuzz.golden.errors import UserError
 from octofuzz.options import assignment, input_file, output_file
 
 __all__ = ["register", "run", "parse_at", "input_point"]
@@ -81,7 +81,7 @@ def parse_at(spec, pairs):
 
 def _evaluate(spec, args, x):
     if args.fixed is None:
-        from golden.reference import evaluate_reference, fast_path_applies
+        from octofuzz.golden.reference import evaluate_reference, fast_path_applies
 
         if args.method == "fast" and not fast_path_applies(spec):
             raise UserError(
@@ -95,7 +95,7 @@ def _evaluate(spec, args, x):
             f"--method {args.method}: chooses the float reference path, not with --fixed"
         )
     try:
-        from golden.fixed import evaluate_fixed
+        from octofuzz.golden.fixed import evaluate_fixed
     except ImportError as exc:
         raise UserError(
             f"--fixed {args.fixed}: the fixed-point model is not available ({exc})"
@@ -130,8 +130,8 @@ def _print_table(spec, x, cols) -> None:
 
 
 def run(args) -> int:
-    from golden.csv_io import format_columns, read_columns, write_columns
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.csv_io import format_columns, read_columns, write_columns
+    from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec(args.spec)
     if args.at:

@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: MIT
 """``octofuzz explore``: word-width sweeps, Pareto plot, cheapest config within an error budget.
 
-Thin wiring: the sweep, selection and config writing live in :mod:`golden.explore`, the
-resource estimates in :mod:`hw.estimate` (cached), the plot in :mod:`golden.quant_report`.
+Thin wiring: the sweep, selection and config writing live in :mod:`octofuzz.explore.sweep`, the
+resource estimates in :mod:`octofuzz.hw.estimate` (cached), the plot in
+:mod:`octofuzz.explore.quant_report`.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from golden.names import clean_identifier
+from octofuzz.golden.names import clean_identifier
 from octofuzz.options import integer, output_dir, output_file
 
 __all__ = ["register", "run", "ProgressBar", "DEFAULT_BUDGET_SPACE"]
@@ -70,7 +71,7 @@ def register(tree) -> None:
         default=[],
         metavar="PARAM=VALUES",
         help="parameter and values, LO:HI[:STEP] or V1,V2,... (repeatable); "
-        "parameters: see golden.explore.PARAMETERS",
+        "parameters: see octofuzz.explore.sweep.PARAMETERS",
     )
     p.add_argument(
         "--budget",
@@ -127,8 +128,8 @@ def register(tree) -> None:
 
 
 def _base_arg(args, spec) -> str:
-    from golden.errors import UserError
-    from golden.fixed.config import builtin_config_names
+    from octofuzz.golden.errors import UserError
+    from octofuzz.golden.fixed.config import builtin_config_names
 
     if args.base:
         return args.base
@@ -141,14 +142,14 @@ def _base_arg(args, spec) -> str:
 
 
 def run(args) -> int:
-    from golden import explore as ex
-    from golden.atomic_write import write_text_atomic
-    from golden.errors import UserError
-    from golden.spec_loader import load_spec
+    from octofuzz.explore import sweep as ex
+    from octofuzz.golden.atomic_write import write_text_atomic
+    from octofuzz.golden.errors import UserError
+    from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec(args.spec)
     base_arg = _base_arg(args, spec)
-    from golden.fixed import load_fixed_config
+    from octofuzz.golden.fixed import load_fixed_config
 
     load_fixed_config(base_arg, spec)  # the base itself must be valid
     base, _ = ex.load_base_doc(base_arg)
@@ -157,7 +158,7 @@ def run(args) -> int:
         raise UserError(
             "--budget picks the cheapest config by its estimated resources; drop --no-synth"
         )
-    from golden.memory import require_grid_memory
+    from octofuzz.golden.memory import require_grid_memory
     from octofuzz.progress import announce
 
     points = require_grid_memory("--grid", args.grid, len(spec.inputs), len(spec.outputs))
@@ -186,7 +187,7 @@ def run(args) -> int:
     estimate = None
     setup_extra = ""  # rows of another RTL generator (or of a --no-synth run) are not reused
     if not args.no_synth:
-        from hw.estimate import estimator, source_digest
+        from octofuzz.hw.estimate import estimator, source_digest
 
         estimate = estimator(spec, cache_dir=args.cache)
         if budget is None:
@@ -231,7 +232,7 @@ def run(args) -> int:
         f"# Sweep of `{spec.name}` from `{base_arg}`\n\nCommand: `{_command(args)}`\n\n{table}\n",
     )
     if estimate is not None and budget is None and rows:
-        from golden.quant_report.figures import plot_pareto
+        from octofuzz.explore.quant_report.figures import plot_pareto
 
         plot_pareto(rows, out / "pareto.png", title=f"{spec.name}: sweep from {base_arg}")
         print(f"wrote {out / 'pareto.png'}", file=sys.stderr)
@@ -257,9 +258,9 @@ def _command(args) -> str:
 
 
 def _budget(args, spec, base, base_arg, rows, names, budget, estimate, out) -> int:
-    from golden import explore as ex
-    from golden.atomic_write import write_text_atomic
-    from golden.quant_report.figures import plot_pareto
+    from octofuzz.explore import sweep as ex
+    from octofuzz.explore.quant_report.figures import plot_pareto
+    from octofuzz.golden.atomic_write import write_text_atomic
 
     passing = [r for r in rows if r.budget_ok == "yes"]
     if not passing:

@@ -7,7 +7,7 @@ import json
 import math
 from pathlib import Path
 
-from golden.harvester import (
+from octofuzz.harvester.model import (
     evaluate,
     format_report,
     load_harvester_spec,
@@ -47,8 +47,8 @@ def _paper_check(spec) -> str:
 
 def run(args) -> int:
     if args.plot is not None:
-        from golden.atomic_write import check_folder_replaceable
-        from golden.harvester_plots import TURNS_PNG
+        from octofuzz.golden.atomic_write import check_folder_replaceable
+        from octofuzz.harvester.plots import TURNS_PNG
 
         check_folder_replaceable(args.plot, field="--plot", owned=(TURNS_PNG,))
     spec = load_harvester_spec(args.spec)
@@ -56,8 +56,8 @@ def run(args) -> int:
     report = evaluate(spec)
     written = []
     if args.plot is not None:
-        from golden.atomic_write import atomic_folder
-        from golden.harvester_plots import TURNS_PNG, write_plots
+        from octofuzz.golden.atomic_write import atomic_folder
+        from octofuzz.harvester.plots import TURNS_PNG, write_plots
 
         out = Path(args.plot)
         with atomic_folder(out, field="--plot", owned=(TURNS_PNG,)) as tmp:

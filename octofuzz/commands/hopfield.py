@@ -6,9 +6,9 @@ from __future__ import annotations
 import json
 import re
 
-from golden.errors import UserError
-from golden.hopfield import MODES, recall, recognised_memory
-from golden.hopfield_spec import load_hopfield_spec
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.hopfield import MODES, recall, recognised_memory
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
 
 __all__ = ["parse_vector", "register", "run"]
 

@@ -50,8 +50,8 @@ def _table(rows: list[tuple[str, ...]]) -> str:
 def run(args) -> int:
     import math
 
-    from golden.errors import SpecError
-    from golden.paper_numbers import (
+    from octofuzz.golden.errors import SpecError
+    from octofuzz.golden.paper_numbers import (
         FIGURE5_VARIANTS,
         RPM_TO_RAD_S,
         TABLE4_INPUT,
@@ -60,7 +60,7 @@ def run(args) -> int:
         table4_rows,
         variant_spec,
     )
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.spec_loader import load_spec
 
     if args.variants:
         _check_search_options(args.budget, args.seed)
@@ -110,7 +110,7 @@ MAX_BUDGET = 100_000
 
 
 def _check_search_options(budget: int, seed: int) -> None:
-    from golden.errors import UserError
+    from octofuzz.golden.errors import UserError
 
     if not 1 <= budget <= MAX_BUDGET:
         raise UserError(f"--budget {budget}: must be between 1 and {MAX_BUDGET} evaluations")
@@ -119,7 +119,7 @@ def _check_search_options(budget: int, seed: int) -> None:
 
 
 def _print_fit(spec, budget: int, seed: int) -> None:
-    from golden.paper_fit import fit_table4
+    from octofuzz.explore.paper_fit import fit_table4
 
     for family in ("inside", "exact"):
         _print_one_fit(fit_table4(spec, family=family, budget=budget, seed=seed))
@@ -132,8 +132,8 @@ _FAMILY_TEXT = {
 
 
 def _print_one_fit(fit) -> None:
-    from golden.paper_fit import plausibility
-    from golden.paper_numbers import table4_rows
+    from octofuzz.explore.paper_fit import plausibility
+    from octofuzz.golden.paper_numbers import table4_rows
 
     print(
         f"\nBest fit, {_FAMILY_TEXT[fit.family]} (differential evolution, "

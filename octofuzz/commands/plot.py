@@ -39,9 +39,9 @@ def register(tree) -> None:
 
 
 def run_surface(args) -> int:
-    from golden.spec_loader import load_spec
-    from golden.surface import control_surface, plot_surface
     from octofuzz.commands.eval import input_point
+    from octofuzz.explore.surface import control_surface, plot_surface
+    from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec(args.spec)
     fixed = input_point(spec, args.at, complete=False)

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""``octofuzz quant``: fixed-point error against the float reference (golden.fixed.quant)."""
+"""``octofuzz quant``: fixed-point error against the float reference
+(octofuzz.golden.fixed.quant)."""
 
 from __future__ import annotations
 
@@ -9,9 +10,9 @@ __all__ = ["register", "run"]
 
 
 def run(args) -> int:
-    from golden.fixed.quant import format_report, quant_errors
-    from golden.spec_loader import load_spec
     from octofuzz.commands.eval import input_point
+    from octofuzz.golden.fixed.quant import format_report, quant_errors
+    from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec(args.spec)
     point = input_point(spec, args.at) if args.at else None

@@ -72,14 +72,14 @@ def run(args) -> int:
 
 
 def _run(args, bar) -> int:
-    from golden.atomic_write import atomic_folder, check_folder_replaceable
-    from golden.errors import UserError
-    from golden.fixed import load_fixed_config
-    from golden.hopfield_spec import load_hopfield_spec
-    from golden.memory import require_grid_memory
-    from golden.quant_report import build_quant_report, write_quant_report
-    from golden.quant_report.hopfield_check import MAX_EXHAUSTIVE_NEURONS
-    from golden.spec_loader import load_spec
+    from octofuzz.explore.quant_report import build_quant_report, write_quant_report
+    from octofuzz.explore.quant_report.hopfield_check import MAX_EXHAUSTIVE_NEURONS
+    from octofuzz.golden.atomic_write import atomic_folder, check_folder_replaceable
+    from octofuzz.golden.errors import UserError
+    from octofuzz.golden.fixed import load_fixed_config
+    from octofuzz.golden.hopfield_spec import load_hopfield_spec
+    from octofuzz.golden.memory import require_grid_memory
+    from octofuzz.golden.spec_loader import load_spec
 
     check_folder_replaceable(args.out, field="--out", owned=("report.json",))
     spec = load_spec(args.spec)
@@ -103,7 +103,7 @@ def _run(args, bar) -> int:
     step = 0
     resources = None
     if not args.no_synth:
-        from hw.estimate import estimate_core
+        from octofuzz.hw.estimate import estimate_core
 
         resources = {}
         for arg, config in configs:

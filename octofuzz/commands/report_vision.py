@@ -49,10 +49,10 @@ def register(tree) -> None:
 def run(args) -> int:
     from pathlib import Path
 
-    from golden.atomic_write import atomic_folder
-    from golden.vision.params import DEFAULT_PARAMS, METHODS
-    from golden.vision.report import write_report
+    from octofuzz.golden.atomic_write import atomic_folder
     from octofuzz.progress import Progress
+    from octofuzz.vision.params import DEFAULT_PARAMS, METHODS
+    from octofuzz.vision.report import write_report
 
     out = Path(args.out) if args.out else Path("build/reports/vision") / Path(args.data).name
     methods = METHODS if args.method == "both" else (args.method,)

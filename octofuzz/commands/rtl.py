@@ -61,8 +61,8 @@ def register(tree) -> None:
 
 
 def run(args) -> int:
-    from golden.atomic_write import atomic_folder
-    from hw.build import build_rtl
+    from octofuzz.golden.atomic_write import atomic_folder
+    from octofuzz.hw.build import build_rtl
 
     out = Path(args.out)
     with atomic_folder(out, field="--out", owned=OWNED) as tmp:

@@ -23,9 +23,9 @@ DEFAULT_FIXED = {"fixed": "paper-q", "rtl": "paper-q"}
 
 
 def _config(args):
-    from golden.errors import UserError
+    from octofuzz.flight.closed_loop import load_closed_loop_config
+    from octofuzz.golden.errors import UserError
     from octofuzz.progress import announce
-    from sim.closed_loop import load_closed_loop_config
 
     cfg = load_closed_loop_config(args.config)
     if args.t_end is not None:
@@ -55,12 +55,12 @@ def _config(args):
 
 
 def _run_sim(args) -> int:
-    from golden.atomic_write import check_folder_replaceable
-    from sim.closed_loop import metrics
+    from octofuzz.flight.closed_loop import metrics
+    from octofuzz.golden.atomic_write import check_folder_replaceable
 
     if args.out:
         check_folder_replaceable(args.out, field="--out", owned=("metrics.json",))
-    from sim.closed_loop_output import controller_run, format_metrics, json_metrics, write_run
+    from octofuzz.flight.output import controller_run, format_metrics, json_metrics, write_run
 
     cfg = _config(args)
     fixed = args.fixed or DEFAULT_FIXED.get(args.controller)
@@ -74,7 +74,7 @@ def _run_sim(args) -> int:
         label += f", {fixed}"
     label += ")" if spec is not None else ""
     if args.out:
-        from golden.atomic_write import atomic_folder
+        from octofuzz.golden.atomic_write import atomic_folder
 
         info = {
             "controller": args.controller,
@@ -102,8 +102,8 @@ def _run_sim(args) -> int:
 
 
 def _run_report(args) -> int:
-    from golden.atomic_write import atomic_folder, check_folder_replaceable
-    from sim.closed_loop_report import build_report
+    from octofuzz.flight.report import build_report
+    from octofuzz.golden.atomic_write import atomic_folder, check_folder_replaceable
 
     out = Path(args.out)
     check_folder_replaceable(out, field="--out", owned=("summary.json",))

@@ -29,7 +29,7 @@ def register(tree) -> None:
 
 
 def run_check(args) -> int:
-    from golden.spec_loader import load_spec
+    from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec(args.spec)
     print(
@@ -47,11 +47,11 @@ def run_check(args) -> int:
 def run_convert(args) -> int:
     from pathlib import Path
 
-    from golden.atomic_write import write_text_atomic
-    from golden.errors import UserError
-    from golden.fis_matlab import dumps_fis
-    from golden.spec_loader import load_spec
-    from golden.spec_toml import dumps_spec
+    from octofuzz.golden.atomic_write import write_text_atomic
+    from octofuzz.golden.errors import UserError
+    from octofuzz.golden.fis_matlab import dumps_fis
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.golden.spec_toml import dumps_spec
 
     spec = load_spec(args.spec)
     suffix = Path(args.out).suffix.lower()

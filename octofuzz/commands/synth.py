@@ -51,10 +51,10 @@ def register(tree) -> None:
 
 
 def run(args) -> int:
-    from golden.atomic_write import atomic_folder
-    from hw.build import build_rtl
-    from hw.synth import format_table, report_dict, synth_cores
     from octofuzz.commands.rtl import OWNED
+    from octofuzz.golden.atomic_write import atomic_folder
+    from octofuzz.hw.build import build_rtl
+    from octofuzz.hw.synth import format_table, report_dict, synth_cores
 
     # each run builds and synthesises in its own temporary folder: two runs at once in one
     # checkout do not share files; the last to finish leaves its whole folder in place

@@ -6,8 +6,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from golden.errors import UserError
-from golden.vectors import (
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.vectors import (
     MAX_VECTORS,
     VectorParams,
     generate,
@@ -37,8 +37,8 @@ def run(args) -> int:
         params = VectorParams("fuzzy", args.spec, args.fixed, selection, count, args.seed)
     if args.out is None:
         raise UserError("--out: missing (the folder to write the vector set into)")
-    from golden.atomic_write import atomic_folder
-    from golden.vectors import MANIFEST
+    from octofuzz.golden.atomic_write import atomic_folder
+    from octofuzz.golden.vectors import MANIFEST
 
     vs = generate(params)
     out = Path(args.out)
@@ -65,7 +65,7 @@ def run_verify(args) -> int:
 
 
 def run_ps(args) -> int:
-    from hw.ps_binding import write_ps_headers
+    from octofuzz.hw.ps_binding import write_ps_headers
 
     try:
         paths = write_ps_headers(args.dir, args.out)
@@ -79,7 +79,7 @@ def run_ps(args) -> int:
 
 
 def run_selftest(args) -> int:
-    from hw.selftest import selftest_for_set
+    from octofuzz.hw.selftest import selftest_for_set
 
     try:
         paths = selftest_for_set(args.dir, args.out)

@@ -51,11 +51,11 @@ def register(tree) -> None:
 
 
 def run(args) -> int:
-    from golden.errors import UserError
-    from golden.vision.annotate import annotate
-    from golden.vision.image_io import read_bgr, write_png
-    from golden.vision.params import DEFAULT_PARAMS
-    from golden.vision.pipeline import analyse_image
+    from octofuzz.golden.errors import UserError
+    from octofuzz.vision.annotate import annotate
+    from octofuzz.vision.image_io import read_bgr, write_png
+    from octofuzz.vision.params import DEFAULT_PARAMS
+    from octofuzz.vision.pipeline import analyse_image
 
     params = DEFAULT_PARAMS
     if args.work_width is not None:

@@ -276,7 +276,7 @@ module axil_resp_model #(
     end
 endmodule
 
-// ---- field models of the register file (hw.axil_regfile), one per field of the map. The
+// ---- field models of the register file (octofuzz.hw.axil_regfile), one per field of the map. The
 // hardware ports of the file are free inputs of the formal top: `i_port` is the field's
 // port (ro: the hardware value; rw/w1s/w1c: the file's output), `i_set` / `i_clr` the
 // event's hardware set / clear inputs. LSB/WIDTH place the field in its word.

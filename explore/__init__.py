@@ -1,0 +1,2 @@
+# SPDX-License-Identifier: MIT
+"""Design-space exploration: config sweeps, budget search, quantisation reports."""
