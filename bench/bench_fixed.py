@@ -13,6 +13,7 @@ import hashlib
 import time
 
 import numpy as np
+
 from octofuzz.golden.fixed import model_for
 from octofuzz.golden.spec_loader import load_spec
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+
 from octofuzz.golden.hopfield import MODES, all_ternary_vectors, recall_batch_raw, recall_float
 from octofuzz.golden.hopfield_spec import builtin_hopfield_specs, load_hopfield_spec
 

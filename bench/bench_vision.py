@@ -18,6 +18,7 @@ from __future__ import annotations
 import time
 
 import cv2
+
 from octofuzz.vision.params import DEFAULT_PARAMS
 from octofuzz.vision.pipeline import analyse_image
 from octofuzz.vision.realistic import draw_realistic_scene

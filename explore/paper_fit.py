@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from octofuzz.golden.paper_numbers import (
     TABLE3_RANGES,
     TABLE4_INPUT,

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.golden.atomic_write import atomic_path
 from octofuzz.golden.errors import UserError
 from octofuzz.golden.reference import infer

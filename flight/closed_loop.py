@@ -19,6 +19,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.flight.plant import ROTOR_NAMES, G, Plant, PlantParams, rad_s_to_rpm
 from octofuzz.golden.errors import ConfigError, UserError
 

@@ -19,6 +19,7 @@ import re
 from dataclasses import dataclass
 
 import numpy as np
+
 from octofuzz.flight.plant import ROTOR_ANGLES_DEG, ROTOR_NAMES
 from octofuzz.golden.errors import UserError
 

@@ -11,6 +11,7 @@ end or real value outside the range, as ``evaluate_fixed``), ``no_rule_fired``.
 from __future__ import annotations
 
 import numpy as np
+
 from octofuzz.golden.fixed import model_for, quantize_inputs
 
 __all__ = ["FixedCodec"]

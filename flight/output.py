@@ -14,6 +14,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.flight.closed_loop import SETTLE_BAND_DEG, Trace
 from octofuzz.flight.plant import ROTOR_NAMES
 from octofuzz.golden.atomic_write import write_bytes_atomic

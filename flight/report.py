@@ -15,6 +15,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.flight.closed_loop import DISTURBANCES, SETTLE_BAND_DEG, metrics
 from octofuzz.flight.output import _atomic_write, controller_run, json_metrics, write_run
 

@@ -24,6 +24,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.golden.atomic_write import atomic_path
 from octofuzz.golden.errors import UserError
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 import sys
 
 import numpy as np
+
 from octofuzz.flight.closed_loop import ClosedLoopConfig, metrics, run_closed_loop
 from octofuzz.flight.controllers import FuzzyFloatController, PidController, PidGains
 

@@ -19,6 +19,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.golden.atomic_write import write_text_atomic
 from octofuzz.golden.errors import InputDataError
 

@@ -33,6 +33,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
 from octofuzz.golden.hopfield_spec import HopfieldSpec
 
 __all__ = [

@@ -15,6 +15,7 @@ between samples.
 from __future__ import annotations
 
 import numpy as np
+
 from octofuzz.golden.spec import FuzzySet, Variable
 
 __all__ = ["membership", "output_grid", "grid_memberships"]

@@ -15,6 +15,7 @@ import dataclasses
 import math
 
 import numpy as np
+
 from octofuzz.golden.spec import FisSpec, FuzzySet
 
 __all__ = [

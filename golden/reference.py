@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+
 from octofuzz.golden.defuzz import DEFUZZERS, centroid_weights, empty_rows
 from octofuzz.golden.fast_centroid import OutputPlan, plan_output
 from octofuzz.golden.membership import grid_memberships, membership, output_grid

@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
 from octofuzz.golden import spec_loader
 from octofuzz.golden.errors import SpecError, UserError, shown_key
 

@@ -12,11 +12,13 @@ from pathlib import Path
 
 import matplotlib
 import matplotlib.ticker
+
 from octofuzz.golden.atomic_write import atomic_path
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
 from octofuzz.harvester.model import (  # noqa: E402
     HarvesterSpec,
     angular_frequency_rad_s,

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from amaranth.hdl import Module, ResetInserter, Signal, Value
 from amaranth.lib import wiring
+
 from octofuzz.hw.axil_regfile import (
     BUS_WAIVERS,
     AxiLiteRegisterFile,

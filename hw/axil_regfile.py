@@ -56,6 +56,7 @@ from functools import reduce
 from amaranth.hdl import Cat, ClockDomain, Const, Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
+
 from octofuzz.hw.regmap import Field, Register, RegisterMap
 
 __all__ = [

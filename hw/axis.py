@@ -42,6 +42,7 @@ from amaranth.hdl import Cat, ClockDomain, Const, Module, ResetInserter, Value
 from amaranth.lib import data, wiring
 from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.wiring import In, Out
+
 from octofuzz.hw.skid import SkidBuffer
 
 __all__ = ["StreamField", "StreamPacking", "stream_packing", "AxiStreamFuzzy", "render_axis_top"]

@@ -19,6 +19,7 @@ from __future__ import annotations
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
+
 from octofuzz.hw.pipeline import Pipeline, Staged
 
 __all__ = [

@@ -33,6 +33,7 @@ from pathlib import Path
 from amaranth.back import rtlil
 from amaranth.hdl import _ast, _ir
 from amaranth.lib import wiring
+
 from octofuzz.golden.atomic_write import write_text_atomic
 from octofuzz.golden.names import SV_KEYWORDS
 

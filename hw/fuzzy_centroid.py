@@ -32,6 +32,7 @@ from __future__ import annotations
 
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, signed, unsigned
 from amaranth.lib import memory, wiring
+
 from octofuzz.hw.divider import RoundBitDivider
 from octofuzz.hw.fuzzy_common import (
     check_supported,

@@ -19,6 +19,7 @@ import numpy as np
 from amaranth.hdl import Const, Module, Mux, Value, signed, unsigned
 from amaranth.lib import data, memory
 from amaranth.lib.wiring import In, Out, Signature
+
 from octofuzz.golden.errors import ConfigError
 from octofuzz.golden.qformat import QFormat
 from octofuzz.hw.pipeline import Pipeline, Staged

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
+
 from octofuzz.hw.divider import divide_pipelined
 from octofuzz.hw.fuzzy_common import (
     build_front_end,

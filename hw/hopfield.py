@@ -31,6 +31,7 @@ from __future__ import annotations
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, signed, unsigned
 from amaranth.lib import data, stream, wiring
 from amaranth.lib.wiring import In, Out
+
 from octofuzz.golden.hopfield import TERNARY_CODE, hopfield_weights
 from octofuzz.golden.hopfield_spec import HopfieldSpec
 from octofuzz.golden.names import clean_identifier

@@ -46,6 +46,7 @@ from __future__ import annotations
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, signed, unsigned
 from amaranth.lib import data, fifo, memory, stream, wiring
 from amaranth.lib.wiring import In, Out
+
 from octofuzz.golden.mexhat_fixed import MexhatConstants
 
 __all__ = ["MexhatCore", "core_layouts", "render_axis_video_top", "MAX_WIDTH", "MAX_HEIGHT"]

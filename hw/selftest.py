@@ -25,6 +25,7 @@ from pathlib import Path
 from amaranth.hdl import Cat, Module, Mux, ResetInserter, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
 from amaranth.lib.wiring import In, Out
+
 from octofuzz.golden.atomic_write import write_text_atomic
 from octofuzz.golden.errors import InputDataError
 from octofuzz.golden.names import clean_identifier

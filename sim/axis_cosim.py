@@ -14,6 +14,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
 from octofuzz.golden.spec_loader import load_spec
 from octofuzz.sim.runner import CocotbResults, run_cocotb

@@ -29,6 +29,7 @@ from amaranth.back import rtlil
 from amaranth.hdl import Cat, Const, Instance, Module, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
+
 from octofuzz.hw.fuzzy_common import stream_signature
 from octofuzz.hw.regmap import RegisterMap
 from octofuzz.sim.formal import FormalTask

@@ -13,6 +13,7 @@ ready of issue 14), with Yosys on the design alone.
 from __future__ import annotations
 
 from amaranth.hdl import Instance, Module, Signal
+
 from octofuzz.sim.formal import FormalTask, run_yosys
 from octofuzz.sim.formal_axil import flat_ports, formal_task
 
@@ -117,6 +118,7 @@ def stream_top_tasks(
     import math
 
     from amaranth.hdl import Cat
+
     from octofuzz.hw.axis import AxiStreamFuzzy, stream_packing
     from octofuzz.sim.formal_axil import CoreStub, FormalDut
 

@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.golden.atomic_write import write_text_atomic
 from octofuzz.golden.fixed import FixedModel
 from octofuzz.hw.emit import sha256_bytes, sv_ports, sv_text

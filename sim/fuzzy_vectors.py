@@ -23,6 +23,7 @@ from collections.abc import Iterator, Sequence
 from fractions import Fraction
 
 import numpy as np
+
 from octofuzz.golden.qformat import QFormat
 from octofuzz.golden.spec import FisSpec
 

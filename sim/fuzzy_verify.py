@@ -25,6 +25,7 @@ import threading
 from dataclasses import dataclass
 
 import numpy as np
+
 from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
 from octofuzz.golden.spec_loader import load_spec
 from octofuzz.sim.fuzzy_cosim import (

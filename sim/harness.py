@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.sim.runner import build_verilated
 
 __all__ = [

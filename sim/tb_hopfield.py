@@ -23,6 +23,7 @@ import random
 import cocotb
 import numpy as np
 from cocotb.triggers import RisingEdge
+
 from octofuzz.golden.hopfield import (
     MODES,
     all_ternary_vectors,

@@ -29,6 +29,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles
 from cocotb.utils import get_sim_time
 from cocotbext.axi import AxiStreamBus, AxiStreamFrame, AxiStreamSink, AxiStreamSource
+
 from octofuzz.golden.mexhat_fixed import mexhat_constants, mexhat_fixed_raw
 
 FRAMES = os.environ.get("OCTOFUZZ_MEXHAT_FRAMES", "")

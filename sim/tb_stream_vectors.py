@@ -25,6 +25,7 @@ import os
 import cocotb
 import numpy as np
 from cocotb.triggers import RisingEdge
+
 from octofuzz.sim.streams import StreamTB, unpack_fields
 
 _CONFIG = json.loads(open(os.environ["OCTOFUZZ_TB_CONFIG"]).read())

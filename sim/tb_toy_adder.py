@@ -13,6 +13,7 @@ import os
 import random
 
 import cocotb
+
 from octofuzz.sim.streams import StreamTB, pack_fields
 
 WIDTH = int(os.environ.get("OCTOFUZZ_ADDER_WIDTH", "8"))

@@ -7,6 +7,7 @@ import os
 import threading
 
 import pytest
+
 from octofuzz.golden.atomic_write import (
     FOLDER_MARKER,
     atomic_folder,

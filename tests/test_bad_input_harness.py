@@ -5,9 +5,9 @@ import argparse
 
 import pytest
 from bad_input import assert_refused, snapshot
-from octofuzz.golden.errors import UserError
 
 from octofuzz import cli
+from octofuzz.golden.errors import UserError
 
 
 def _parser_running(run):

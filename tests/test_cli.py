@@ -4,9 +4,9 @@
 import argparse
 
 import pytest
-from octofuzz.golden.errors import SpecError
 
 from octofuzz import cli
+from octofuzz.golden.errors import SpecError
 
 
 def test_nested_commands_are_created_on_demand():

@@ -8,9 +8,9 @@ import errno
 import io
 
 import pytest
-from octofuzz.golden.errors import UserError
 
 from octofuzz import cli
+from octofuzz.golden.errors import UserError
 
 
 def _parser_running(run):

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
+from octofuzz.cli import main
 from octofuzz.golden.csv_io import read_columns
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec_loader import load_spec
-
-from octofuzz.cli import main
 
 OUTPUTS = ["dW1R", "dW1L", "dW2R", "dW2L", "dW3R", "dW3L", "dW4R", "dW4L"]
 

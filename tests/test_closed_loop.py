@@ -8,6 +8,8 @@ import json
 
 import numpy as np
 import pytest
+
+from octofuzz.cli import main
 from octofuzz.flight.closed_loop import (
     ClosedLoopConfig,
     Measurement,
@@ -25,8 +27,6 @@ from octofuzz.flight.controllers import (
 )
 from octofuzz.golden.errors import ConfigError
 from octofuzz.golden.spec_loader import load_spec
-
-from octofuzz.cli import main
 
 
 def test_settling_time_by_hand():

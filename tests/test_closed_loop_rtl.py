@@ -8,6 +8,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+
 from octofuzz.flight.closed_loop import ClosedLoopConfig, run_closed_loop
 from octofuzz.flight.controllers import FuzzyFixedController
 from octofuzz.flight.rtl import run_rtl_loop

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from octofuzz.golden.fixed import build_constants, load_fixed_config
 from octofuzz.golden.spec_loader import load_spec
 from octofuzz.sim.axil_cosim import read_trace, run_axil_cosim, run_hopfield_axil_cosim

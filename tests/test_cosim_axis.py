@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from octofuzz.golden.fixed import build_constants, load_fixed_config
 from octofuzz.golden.spec_loader import load_spec
 from octofuzz.sim.axis_cosim import run_axis_cosim

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from octofuzz.golden.csv_io import format_columns, read_columns, write_columns
 from octofuzz.golden.errors import InputDataError
 

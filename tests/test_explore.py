@@ -8,13 +8,13 @@ import csv
 import tomllib
 
 import pytest
+
+from octofuzz.cli import main
 from octofuzz.explore import sweep as ex
 from octofuzz.golden.errors import ConfigError, UserError
 from octofuzz.golden.fixed import load_fixed_config
 from octofuzz.golden.fixed.quant import quant_errors
 from octofuzz.golden.spec_loader import load_spec
-
-from octofuzz.cli import main
 
 SPEC = load_spec("paper")
 BASE, _ = ex.load_base_doc("paper-q")

@@ -7,12 +7,12 @@ import dataclasses
 
 import numpy as np
 import pytest
+
+from octofuzz.cli import main
 from octofuzz.golden.errors import SpecError
 from octofuzz.golden.fis_matlab import dumps_fis
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec_loader import load_spec
-
-from octofuzz.cli import main
 
 # MATLAB's tipper.fis with its two OR rules (1 1 -> 1, 3 2 -> 3) split into one rule per
 # antecedent: with max aggregation, OR(a, b) -> C equals the pair a -> C, b -> C.

@@ -6,6 +6,7 @@ import tomllib
 
 import pytest
 import tomli_w
+
 from octofuzz.golden.errors import ConfigError
 from octofuzz.golden.fixed import build_constants, load_fixed_config
 from octofuzz.golden.fixed.config import CONFIG_DIR

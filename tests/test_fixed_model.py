@@ -8,6 +8,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import tomli_w
+
 from octofuzz.golden.fixed import FixedModel, evaluate_fixed, model_for
 from octofuzz.golden.fixed.config import CONFIG_DIR
 from octofuzz.golden.reference import infer

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+
 from octofuzz.golden.fixed import evaluate_fixed, model_for
 from octofuzz.golden.spec_loader import load_spec
 

@@ -3,11 +3,11 @@
 
 import numpy as np
 import pytest
+
+from octofuzz.cli import main
 from octofuzz.golden.fixed.quant import quant_errors
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec_loader import load_spec
-
-from octofuzz.cli import main
 
 SPEC = load_spec("paper")
 

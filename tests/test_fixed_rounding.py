@@ -6,6 +6,7 @@ from fractions import Fraction
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
+
 from octofuzz.golden.fixed.rounding import divide_round, shift_right_round
 
 MODES = ("truncate", "half-up", "half-even")

@@ -5,6 +5,7 @@ hand."""
 from __future__ import annotations
 
 import pytest
+
 from octofuzz.sim.formal import FormalTask, run_task
 
 pytestmark = pytest.mark.xdist_group("formal")

@@ -7,6 +7,7 @@ register file, failing its task with the property that names it."""
 from __future__ import annotations
 
 import pytest
+
 from octofuzz.hw.regmap import fuzzy_register_map
 from octofuzz.sim.formal import run_task
 from octofuzz.sim.formal_axil import regfile_tasks

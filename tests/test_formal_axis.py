@@ -10,6 +10,7 @@ import pytest
 from amaranth.hdl import Module, Signal
 from amaranth.lib import stream, wiring
 from amaranth.lib.wiring import In, Out
+
 from octofuzz.sim.formal import run_task
 from octofuzz.sim.formal_axil import flat_ports, formal_task
 from octofuzz.sim.formal_axis import comb_paths, skid_tasks, stream_checks, stream_top_tasks

@@ -8,10 +8,10 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from octofuzz.golden.errors import SpecError, UserError
-from octofuzz.harvester import model as h
 
 from octofuzz import cli
+from octofuzz.golden.errors import SpecError, UserError
+from octofuzz.harvester import model as h
 
 PAPER_TOML = Path(h.BUILTIN_DIR) / "harvester-paper.toml"
 

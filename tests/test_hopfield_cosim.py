@@ -8,6 +8,7 @@ covers both modes. N = 3 and N = 8: all 3^N ternary inputs; N = 16: random input
 from __future__ import annotations
 
 import pytest
+
 from octofuzz.golden.hopfield_spec import load_hopfield_spec
 from octofuzz.hw.emit import emit_sv
 from octofuzz.hw.hopfield import build_hopfield_core

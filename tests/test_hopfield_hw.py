@@ -9,6 +9,7 @@ against the golden model (fast, no Verilator build).
 import numpy as np
 import pytest
 from amaranth.sim import Simulator
+
 from octofuzz.golden.hopfield import all_ternary_vectors, encode_ternary, recall_batch_raw
 from octofuzz.golden.hopfield_spec import load_hopfield_spec, parse_hopfield_spec
 from octofuzz.hw.emit import emit_sv, sv_text

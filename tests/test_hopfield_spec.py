@@ -2,6 +2,7 @@
 """Hopfield spec loader: built-ins, and one-line errors naming the file and the field."""
 
 import pytest
+
 from octofuzz.golden.errors import SpecError
 from octofuzz.golden.hopfield_spec import builtin_hopfield_specs, load_hopfield_spec
 

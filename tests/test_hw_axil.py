@@ -6,6 +6,7 @@ import re
 import numpy as np
 from axil_sim import edge, read, reset, simulate, write
 from hw_fixtures import constants_for, write_tiny
+
 from octofuzz.golden.fixed import FixedModel
 from octofuzz.hw.axil import AxiLiteFuzzy
 from octofuzz.hw.build import make_fuzzy_core

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import pytest
 from axil_sim import edge, read, reset, simulate, write
+
 from octofuzz.hw.axil_regfile import AxiLiteRegisterFile
 from octofuzz.hw.emit import sv_text
 from octofuzz.hw.regmap import Field, Register, RegisterMap

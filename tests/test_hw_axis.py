@@ -12,6 +12,7 @@ from types import SimpleNamespace
 
 import pytest
 from amaranth.sim import Simulator
+
 from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
 from octofuzz.golden.qformat import QFormat
 from octofuzz.golden.spec_loader import load_spec

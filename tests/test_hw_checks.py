@@ -5,6 +5,7 @@ proofs that each check can fail and a hand-computed timing estimate."""
 
 import pytest
 from hw_fixtures import write_tiny
+
 from octofuzz.hw import checks
 from octofuzz.hw.build import build_rtl
 

@@ -10,6 +10,7 @@ import pytest
 from amaranth.hdl import ClockDomain, Module
 from amaranth.sim import Simulator
 from hw_fixtures import constants_for, write_tiny
+
 from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
 from octofuzz.golden.spec_loader import load_spec
 from octofuzz.hw.build import make_fuzzy_core

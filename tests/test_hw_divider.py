@@ -6,6 +6,7 @@ from fractions import Fraction
 
 import pytest
 from amaranth.sim import Simulator
+
 from octofuzz.hw.divider import PipelinedDivider, RoundBitDivider
 
 

@@ -12,6 +12,7 @@ from amaranth.hdl import Module
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 from hw_fixtures import write_tiny
+
 from octofuzz.hw.emit import emit_sv, sv_text
 
 REPO = Path(__file__).resolve().parents[1]
@@ -78,6 +79,7 @@ def test_module_name_must_be_an_identifier():
 
 def test_one_flat_module_with_a_nontransparent_rom(tmp_path):
     from hw_fixtures import constants_for
+
     from octofuzz.hw.build import make_fuzzy_core
 
     # a don't-care antecedent keeps the dense membership ROM (all sets of the input per word)

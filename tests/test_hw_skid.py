@@ -12,6 +12,7 @@ import re
 import pytest
 from amaranth.hdl import ClockDomain, Module
 from amaranth.sim import Simulator
+
 from octofuzz.hw.emit import sv_text
 from octofuzz.hw.skid import SkidBuffer
 

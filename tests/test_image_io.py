@@ -9,6 +9,7 @@ import zlib
 import cv2
 import numpy as np
 import pytest
+
 from octofuzz.golden.errors import UserError
 from octofuzz.vision.image_io import read_bgr
 

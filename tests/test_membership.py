@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import skfuzzy as fuzz
+
 from octofuzz.golden.membership import grid_memberships, membership, output_grid
 from octofuzz.golden.spec import FuzzySet, Variable
 

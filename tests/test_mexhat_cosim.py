@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from octofuzz.sim import runner
 from octofuzz.vision.mexhat_cosim import generated_frames, run_mexhat_cosim
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import pytest
 from amaranth.lib import wiring
+
 from octofuzz.golden.mexhat_fixed import mexhat_constants
 from octofuzz.hw.build import parse_frame_size
 from octofuzz.hw.mexhat import MexhatCore, render_axis_video_top

@@ -8,6 +8,7 @@ import textwrap
 from types import SimpleNamespace
 
 import pytest
+
 from octofuzz.golden.errors import SpecError
 from octofuzz.golden.names import (
     FIXED_NAMES,
@@ -134,6 +135,7 @@ def test_the_policy_covers_every_name_the_generators_make():
     """Every CSV column, payload field, SV port, register flag and log column generated for
     the paper spec is a variable's name or one the policy knows it generates."""
     import numpy as np
+
     from octofuzz.flight.controllers import FuzzyFixedController
     from octofuzz.golden.fixed import build_constants, evaluate_fixed, load_fixed_config
     from octofuzz.golden.reference import evaluate_reference

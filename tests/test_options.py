@@ -6,9 +6,9 @@ import argparse
 import os
 
 import pytest
-from octofuzz.golden import memory
 
 from octofuzz import options
+from octofuzz.golden import memory
 
 
 def _parser(**kwargs):

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from octofuzz.explore.paper_fit import fit_spec, fit_table4, plausibility, shapes_from
 from octofuzz.golden.paper_numbers import (
     FIGURE5_VARIANTS,

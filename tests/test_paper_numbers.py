@@ -4,11 +4,11 @@
 from __future__ import annotations
 
 import numpy as np
+
+from octofuzz.cli import main
 from octofuzz.golden.paper_numbers import FIGURE5_VARIANTS, TABLE4_RPM, variant_spec
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec_loader import load_spec
-
-from octofuzz.cli import main
 
 
 def test_variant_a_is_the_builtin_spec():

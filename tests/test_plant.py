@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+
 from octofuzz.flight.plant import ROTOR_NAMES, G, Plant, PlantParams, rpm_to_rad_s, slosh_pendulum
 
 

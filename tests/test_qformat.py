@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+
 from octofuzz.golden.qformat import QFormat, round_fraction
 
 

@@ -22,8 +22,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from octofuzz.golden.errors import UserError
 from readers_fixtures import CONFIG, CSV, FIS, SPEC
+
+from octofuzz.golden.errors import UserError
 
 _EXAMPLES = os.environ.get("OCTOFUZZ_FUZZ_EXAMPLES")
 

@@ -8,10 +8,11 @@ import itertools
 
 import numpy as np
 import pytest
+from test_reference_oracle import random_inputs, random_spec
+
 from octofuzz.golden.reference import fast_path_applies, infer
 from octofuzz.golden.spec import FisSpec, FuzzySet, Rule, Variable
 from octofuzz.golden.spec_loader import load_spec, validate_spec
-from test_reference_oracle import random_inputs, random_spec
 
 
 def test_paper_hand_worked_points():

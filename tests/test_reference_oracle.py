@@ -14,9 +14,10 @@ import itertools
 import types
 
 import numpy as np
-import octofuzz.golden.reference as reference
 import pytest
 import skfuzzy as fuzz
+
+import octofuzz.golden.reference as reference
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec import FisSpec, FuzzySet, Rule, Variable
 from octofuzz.golden.spec_loader import load_spec

@@ -10,8 +10,10 @@ import re
 from types import SimpleNamespace
 
 import numpy as np
-import octofuzz.explore.quant_report.hopfield_check as hc
 import pytest
+
+import octofuzz.explore.quant_report.hopfield_check as hc
+from octofuzz.cli import main
 from octofuzz.explore.quant_report import build_quant_report, write_quant_report
 from octofuzz.explore.quant_report.field import error_field
 from octofuzz.golden.fixed import evaluate_fixed, load_fixed_config
@@ -19,8 +21,6 @@ from octofuzz.golden.fixed.quant import quant_errors
 from octofuzz.golden.hopfield_spec import load_hopfield_spec
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec_loader import load_spec
-
-from octofuzz.cli import main
 
 SPEC = load_spec("paper")
 PNG = b"\x89PNG\r\n\x1a\n"

@@ -8,6 +8,7 @@ import shutil
 
 import pytest
 from amaranth.sim import Simulator
+
 from octofuzz.golden.errors import InputDataError
 from octofuzz.golden.fixed import build_constants, load_fixed_config
 from octofuzz.golden.hopfield_spec import load_hopfield_spec

@@ -15,6 +15,7 @@ import hashlib
 import importlib.metadata
 
 import pytest
+
 from octofuzz.golden.hopfield_spec import load_hopfield_spec
 from octofuzz.golden.vectors import VectorParams, generate, write_vector_set
 from octofuzz.hw.hopfield import build_hopfield_core

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import numpy as np
+
 from octofuzz.golden.qformat import QFormat
 from octofuzz.golden.spec_loader import load_spec
 from octofuzz.sim.fuzzy_vectors import (

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from octofuzz.hw.emit import emit_sv
 from octofuzz.sim.harness import Layout, build_stream_harness, run_stream_harness
 from octofuzz.sim.toy_adder import StreamAdder

@@ -7,6 +7,7 @@ import os
 import time
 
 import pytest
+
 from octofuzz.hw.emit import emit_sv
 from octofuzz.sim import runner
 from octofuzz.sim.toy_adder import StreamAdder

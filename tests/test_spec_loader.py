@@ -6,6 +6,7 @@ from __future__ import annotations
 import textwrap
 
 import pytest
+
 from octofuzz.golden.errors import SpecError
 from octofuzz.golden.spec_loader import load_spec, spec_from_mapping
 from octofuzz.golden.spec_toml import dumps_spec

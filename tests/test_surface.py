@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
+from octofuzz.cli import main
 from octofuzz.explore.surface import control_surface
 from octofuzz.golden.errors import UserError
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec_loader import load_spec
-
-from octofuzz.cli import main
 
 
 def test_surface_values_are_the_engines():

@@ -8,9 +8,9 @@ import json
 from pathlib import Path
 
 import pytest
-from octofuzz.golden.vectors import verify_vector_set
 
 from octofuzz.cli import main
+from octofuzz.golden.vectors import verify_vector_set
 
 ROOT = Path(__file__).resolve().parents[1]
 

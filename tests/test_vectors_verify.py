@@ -9,9 +9,9 @@ import shutil
 from pathlib import Path
 
 import pytest
-from octofuzz.golden.vectors import VectorParams, generate, verify_vector_set, write_vector_set
 
 from octofuzz.cli import main
+from octofuzz.golden.vectors import VectorParams, generate, verify_vector_set, write_vector_set
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "golden" / "configs" / "paper-q.toml"
@@ -198,6 +198,7 @@ def test_expected_words_are_recomputed_from_the_files_inputs(tmp_path):
     import dataclasses
 
     import numpy as np
+
     from octofuzz.golden.fixed import model_for
     from octofuzz.golden.spec_loader import load_spec
     from octofuzz.golden.vectors.sets import fuzzy_expected_raw

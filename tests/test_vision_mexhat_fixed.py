@@ -9,6 +9,8 @@ import math
 import cv2
 import numpy as np
 import pytest
+
+from octofuzz.cli import main
 from octofuzz.golden.mexhat_fixed import (
     isqrt_raw,
     mexhat_constants,
@@ -19,8 +21,6 @@ from octofuzz.vision.dataset import draw_curb_scene
 from octofuzz.vision.image_io import to_gray
 from octofuzz.vision.params import DEFAULT_PARAMS
 from octofuzz.vision.prepare import _gaussian_1d, mexican_hat
-
-from octofuzz.cli import main
 
 C = mexhat_constants()
 

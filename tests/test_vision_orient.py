@@ -7,14 +7,14 @@ import json
 import cv2
 import numpy as np
 import pytest
+
+from octofuzz.cli import main
 from octofuzz.vision.dataset import draw_curb_scene
 from octofuzz.vision.evaluate import match_blocks
 from octofuzz.vision.image_io import to_gray
 from octofuzz.vision.orient import Strip, find_axis, rectify
 from octofuzz.vision.pipeline import analyse_image
 from octofuzz.vision.realistic import draw_realistic_scene
-
-from octofuzz.cli import main
 
 
 def _angle_error(a, b):

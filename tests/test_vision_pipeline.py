@@ -3,6 +3,7 @@
 
 import numpy as np
 import pytest
+
 from octofuzz.vision.dataset import draw_curb_scene
 from octofuzz.vision.evaluate import match_blocks, score_image
 from octofuzz.vision.pipeline import analyse_image

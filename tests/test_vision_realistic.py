@@ -5,6 +5,7 @@ with the image geometry, every condition drawn."""
 import cv2
 import numpy as np
 import pytest
+
 from octofuzz.vision.evaluate import inside
 from octofuzz.vision.realistic import draw_realistic_scene
 

@@ -3,6 +3,7 @@
 
 import numpy as np
 import pytest
+
 from octofuzz.vision.decide import decide_blocks
 from octofuzz.vision.params import DEFAULT_PARAMS
 from octofuzz.vision.segment import find_limits, ternary_value

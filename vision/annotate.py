@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+
 from octofuzz.vision.evaluate import match_blocks
 from octofuzz.vision.pipeline import VisionResult
 

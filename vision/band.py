@@ -18,8 +18,9 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from octofuzz.vision.params import DEFAULT_PARAMS, VisionParams
 from scipy.ndimage import median_filter
+
+from octofuzz.vision.params import DEFAULT_PARAMS, VisionParams
 
 __all__ = [
     "Band",

@@ -37,6 +37,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+
 from octofuzz.golden.atomic_write import write_text_atomic
 from octofuzz.golden.errors import UserError
 from octofuzz.vision.image_io import write_png

@@ -12,10 +12,11 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+from PIL import Image
+
 from octofuzz.golden.atomic_write import write_bytes_atomic
 from octofuzz.golden.errors import UserError
 from octofuzz.golden.memory import require_memory
-from PIL import Image
 
 #: Bytes per pixel the front-end holds for one image (uint8 BGR, float32 grey, filter
 #: planes and their float32 copies), for the memory check before decoding.

@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.golden.mexhat_fixed import DEFAULT_SIGMAS_PX, mexhat_constants, to_pixels_raw
 from octofuzz.hw.emit import emit_sv, write_text_atomic
 from octofuzz.hw.mexhat import MexhatCore, render_axis_video_top

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
+
 from octofuzz.vision.params import DEFAULT_PARAMS, VisionParams
 
 __all__ = ["Strip", "axis_score", "find_axis", "rectify", "identity_strip"]

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+
 from octofuzz.vision.band import Band, band_lighting, locate_band, sample_band
 from octofuzz.vision.decide import TripleRecall, decide_blocks
 from octofuzz.vision.image_io import to_gray

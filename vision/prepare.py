@@ -24,6 +24,7 @@ from functools import lru_cache
 
 import cv2
 import numpy as np
+
 from octofuzz.golden.mexhat_fixed import mexhat_constants, mexhat_fixed_raw, to_pixels_raw
 from octofuzz.vision.params import DEFAULT_PARAMS, MEXHAT_FILTERS, VisionParams
 

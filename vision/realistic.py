@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+
 from octofuzz.vision.dataset import CurbScene, _choose_erased, _mask_with_fraction, _smooth_noise
 
 __all__ = ["REALISTIC_VERSION", "draw_realistic_scene", "block_polygons"]

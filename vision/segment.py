@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+
 from octofuzz.vision.params import DEFAULT_PARAMS, VisionParams
 
 __all__ = [

@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from octofuzz.golden.fixed.evaluate import evaluate_fixed
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec import FisSpec

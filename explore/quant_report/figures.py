@@ -11,6 +11,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.explore.quant_report.field import ErrorField
 from octofuzz.golden.atomic_write import atomic_path
 

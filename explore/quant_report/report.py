@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.explore.quant_report.field import ErrorField, error_field, float_field
 from octofuzz.explore.quant_report.hopfield_check import HopfieldAgreement, check_hopfield
 from octofuzz.golden.fixed import FixedConfig, build_constants

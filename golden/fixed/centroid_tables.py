@@ -11,6 +11,7 @@ Groups touching three or more sets are evaluated sample by sample.
 from __future__ import annotations
 
 import numpy as np
+
 from octofuzz.golden.fixed.rounding import shift_right_round
 
 __all__ = ["implication", "CentroidSums"]

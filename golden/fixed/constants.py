@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
+
 from octofuzz.golden.errors import ConfigError
 from octofuzz.golden.fixed.config import FixedConfig, RoundingModes
 from octofuzz.golden.fixed.exact_shapes import (

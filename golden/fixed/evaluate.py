@@ -6,6 +6,7 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+
 from octofuzz.golden.fixed.config import FixedConfig, load_fixed_config
 from octofuzz.golden.fixed.constants import build_constants
 from octofuzz.golden.fixed.model import FixedModel

@@ -15,6 +15,7 @@ import math
 from fractions import Fraction
 
 import numpy as np
+
 from octofuzz.golden.membership import membership as float_membership
 from octofuzz.golden.qformat import round_fraction
 from octofuzz.golden.spec import FuzzySet, Variable

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from octofuzz.golden.fixed.centroid_tables import CentroidSums, implication
 from octofuzz.golden.fixed.constants import FixedConstants, build_constants
 from octofuzz.golden.fixed.rounding import divide_round, shift_right_round

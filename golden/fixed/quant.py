@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from octofuzz.golden.errors import UserError
 from octofuzz.golden.fixed.evaluate import evaluate_fixed, model_for
 from octofuzz.golden.memory import require_grid_memory

@@ -8,6 +8,7 @@ zero), ``half-up`` (ties away from zero) or ``half-even``.
 from __future__ import annotations
 
 import numpy as np
+
 from octofuzz.golden.qformat import ROUNDING_MODES
 
 __all__ = ["shift_right_round", "divide_round"]

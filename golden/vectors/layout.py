@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
 from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
 from octofuzz.golden.qformat import QFormat
 

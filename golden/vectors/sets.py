@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
+
 from octofuzz.golden.errors import UserError
 from octofuzz.golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
 

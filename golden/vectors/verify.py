@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
 from octofuzz.golden.errors import InputDataError, UserError
 from octofuzz.golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
 from octofuzz.golden.vectors.manifest import GENERATOR, MANIFEST, params_of

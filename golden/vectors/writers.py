@@ -24,6 +24,7 @@ import re
 import zipfile
 
 import numpy as np
+
 from octofuzz.golden.names import raw_name
 from octofuzz.golden.vectors.layout import Field, WordLayout
 from octofuzz.golden.vectors.sets import VectorSet
