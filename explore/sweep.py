@@ -4,8 +4,8 @@
 A sweep varies named parameters of a base config (``--vary input.width=8:16``) and, for every
 combination, builds the config (accumulators always sized to the exact worst case of the spec,
 :func:`variant_doc`), measures its error against the float reference with
-:func:`octofuzz.golden.fixed.quant.quant_errors` and, when an ``estimate`` callable is given
-(golden/ cannot import hw/; the CLI passes :func:`octofuzz.hw.estimate.estimator`), its resources.
+:func:`octofuzz.golden.fixed.quant.quant_errors` and, when an estimator is given
+(:class:`octofuzz.explore.resources.ResourceEstimator`), its resources.
 Each row is appended to a CSV as soon as it is known, so an interrupted sweep keeps its rows and a
 rerun with the same arguments resumes where it stopped (rows are keyed by the sweep's setup hash and
 the parameter values).
@@ -650,8 +650,8 @@ def sweep(
     failure there is a failure on the full grid) and only measured fully if it passes.
     ``estimate(config) -> dict`` adds resources (to every valid row, or to those for which
     ``estimate_if(row)`` is true). Rows already in the CSV for the same setup (spec, base,
-    grid, screen, budget, golden/ sources and ``setup_extra``, which the CLI sets to the RTL
-    generator's digest when it estimates) are reused (resume); a ``KeyboardInterrupt``
+    grid, screen, budget, golden/ and explore/ sources, the estimator's ``setup_key`` (the RTL
+    generator's digest) and ``setup_extra``) are reused (resume); a ``KeyboardInterrupt``
     leaves every finished row in the file.
 
     ``prune`` (budget searches): points are visited from the narrowest up (:func:`size_order`)
@@ -669,7 +669,8 @@ def sweep(
     names = list(assignments[0]) if assignments else []
     outs = list(spec.output_names)
     columns = _columns(names, outs)
-    setup = _setup_hash(spec, base, grid, screen, budget, setup_extra)
+    extra = " ".join(filter(None, [getattr(estimate, "setup_key", ""), setup_extra]))
+    setup = _setup_hash(spec, base, grid, screen, budget, extra)
     _prepare_csv(path, columns)
     done = {
         tuple(str(r.params[n]) for n in names): r for r in read_rows(path, names, spec, setup=setup)

@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: MIT
 """``octofuzz explore``: word-width sweeps, Pareto plot, cheapest config within an error budget.
 
-Thin wiring: the sweep, selection and config writing live in :mod:`octofuzz.explore.sweep`, the
-resource estimates in :mod:`octofuzz.hw.estimate` (cached), the plot in
-:mod:`octofuzz.explore.quant_report`.
+Thin wiring: the sweep lives in :mod:`octofuzz.explore.sweep`, the budget search in
+:mod:`octofuzz.explore.budget`, the resource estimates in :mod:`octofuzz.explore.resources`
+(over :mod:`octofuzz.hw.estimate`, cached), the plot in :mod:`octofuzz.explore.quant_report`.
 """
 
 from __future__ import annotations
@@ -12,7 +12,6 @@ import shlex
 import sys
 from pathlib import Path
 
-from octofuzz.golden.names import clean_identifier
 from octofuzz.options import integer, output_dir, output_file
 
 __all__ = ["register", "run", "ProgressBar", "DEFAULT_BUDGET_SPACE"]
@@ -184,14 +183,11 @@ def run(args) -> int:
     csv_path = out / "sweep.csv"
     if args.fresh and csv_path.is_file():
         csv_path.unlink()
-    estimate = None
-    setup_extra = ""  # rows of another RTL generator (or of a --no-synth run) are not reused
+    estimate = None  # rows of another RTL generator (or of a --no-synth run) are not reused
     if not args.no_synth:
-        from octofuzz.hw.estimate import estimator, source_digest
+        from octofuzz.explore.resources import ResourceEstimator
 
-        estimate = estimator(spec, cache_dir=args.cache)
-        if budget is None:
-            setup_extra = "rtl " + source_digest()
+        estimate = ResourceEstimator(spec, cache_dir=args.cache)
     screen = args.screen if (budget is not None and args.screen) else None
     ex.check_resumable(csv_path, names, spec)
     print(
@@ -216,7 +212,6 @@ def run(args) -> int:
             screen=screen,
             prune=budget is not None,
             progress=ProgressBar("errors" if budget else "sweep"),
-            setup_extra=setup_extra,
         )
     except KeyboardInterrupt:
         interrupted = True
@@ -258,99 +253,68 @@ def _command(args) -> str:
 
 
 def _budget(args, spec, base, base_arg, rows, names, budget, estimate, out) -> int:
-    from octofuzz.explore import sweep as ex
-    from octofuzz.explore.quant_report.figures import plot_pareto
-    from octofuzz.golden.atomic_write import write_text_atomic
+    """Report the budget search of :mod:`octofuzz.explore.budget` (the choice lives there)."""
+    from octofuzz.explore.budget import NoConfigMeetsBudget, choose_within_budget, write_choice
 
-    passing = [r for r in rows if r.budget_ok == "yes"]
-    if not passing:
-        valid = [r for r in rows if r.max_pct]
-        best = min(valid, key=lambda r: r.worst_max_pct) if valid else None
-        hint = (
-            (
-                f"; the smallest max |error| was {best.worst_max_abs:.4g} "
-                f"({best.worst_max_pct:.4g} % of range) for {best.config}"
-            )
-            if best
-            else ""
-        )
+    def on_candidates(passing: int, candidates: int) -> None:
         print(
-            f"explore: no config of the {len(rows)} swept meets --budget {budget.text}"
-            f"{hint}; widen the --vary ranges",
-            file=sys.stderr,
-        )
-        return 1
-    candidates = ex.minimal_candidates(rows)
-    print(
-        f"explore: {len(passing)} configs meet {budget.text}; estimating the "
-        f"{len(candidates)} minimal ones (no other passing config is narrower in every "
-        "width)",
-        file=sys.stderr,
-        flush=True,
-    )
-    bar = ProgressBar("synth")
-    for k, row in enumerate(candidates, start=1):
-        # one Yosys run gives no progress of its own: say what is running (minutes for a
-        # single-lane core with thousands of samples)
-        print(
-            f"synth {k}/{len(candidates)}: {row.config} (yosys synth_xilinx; a cached "
-            "estimate is instant, a new large core can take minutes)",
+            f"explore: {passing} configs meet {budget.text}; estimating the {candidates} "
+            "minimal ones (no other passing config is narrower in every width)",
             file=sys.stderr,
             flush=True,
         )
-        ex.add_estimates(spec, base, [row], estimate)
-        bar(k, len(candidates), row)
-    # a config the xc7z020 cannot hold is only chosen when no candidate fits (and then flagged)
-    fitting = [r for r in candidates if not ex.device_overflows(r.resources)]
-    best = min(fitting or candidates, key=lambda r: (ex.device_cost(r.resources), r.worst_max_pct))
-    overflow = ex.device_overflows(best.resources)
-    config, doc = ex.make_config(spec, base, best.params)
-    doc["fixed"]["name"] = f"{spec.name}-budget-{_slug(budget.text)}"
+
+    def on_estimate(k: int, n: int, row) -> None:
+        # one Yosys run gives no progress of its own: say what is running (minutes for a
+        # single-lane core with thousands of samples)
+        print(
+            f"synth {k}/{n}: {row.config} (yosys synth_xilinx; a cached estimate is instant, "
+            "a new large core can take minutes)",
+            file=sys.stderr,
+            flush=True,
+        )
+
+    try:
+        choice = choose_within_budget(
+            rows,
+            budget,
+            spec=spec,
+            base=base,
+            estimate=estimate,
+            on_candidates=on_candidates,
+            on_estimate=on_estimate,
+            on_estimated=ProgressBar("synth"),
+        )
+    except NoConfigMeetsBudget as exc:
+        print(f"explore: {exc}", file=sys.stderr)
+        return 1
     path = Path(args.write) if args.write else out / "budget.toml"
-    res = best.resources
-    header = [
-        f"Written by `{_command(args)}`.",
-        f"Cheapest config (summed fraction of the xc7z020's LUT/FF/DSP/BRAM) meeting max |error|"
-        f" <= {budget.text} on every output vs the float reference ({args.grid} points per "
-        "input).",
-        f"Base {base_arg}; parameters: "
-        + ", ".join(f"{k} = {v}" for k, v in best.params.items())
-        + ".",
-        "Measured max |error|: "
-        + ", ".join(f"{o} {v:.4g}" for o, v in best.max_abs.items())
-        + f" ({best.worst_max_pct:.4g} % of range at worst).",
-        f"Estimated (yosys synth_xilinx): {res['lut']} LUT, {res['ff']} FF, {res['dsp48e1']} "
-        f"DSP48E1, {res['ramb18']} RAMB18, {res['ramb36']} RAMB36; Fmax est "
-        f"{res['fmax_mhz_est']:.0f} MHz; latency {res['latency']}, II {res['ii']} clocks.",
-        "Accumulator widths are the exact worst case of the spec for these formats.",
-    ]
-    if overflow:
-        header.append("WARNING: no candidate fits the xc7z020: " + ", ".join(overflow) + ".")
-    ex.write_config(path, doc, spec, header)
-    table = ex.format_table(candidates, names)
-    write_text_atomic(
-        out / "budget.md",
-        f"# Budget {budget.text} for `{spec.name}`\n\n"
-        f"Chosen: `{doc['fixed']['name']}` written to `{path}`\n\n"
-        f"Candidates (estimated):\n\n{table}\n",
+    doc = write_choice(
+        choice,
+        budget,
+        spec=spec,
+        base=base,
+        base_arg=base_arg,
+        names=names,
+        grid=args.grid,
+        command=_command(args),
+        config_path=path,
+        out=out,
     )
-    plot_pareto(
-        candidates,
-        out / "pareto.png",
-        title=f"{spec.name}: configs meeting {budget.text} (minimal ones, estimated)",
-        budget_pct=min(100 * budget.limit(v.hi - v.lo) / (v.hi - v.lo) for v in spec.outputs),
-    )
-    print(table)
+    from octofuzz.explore import sweep as ex
+
+    best, res = choice.best, choice.best.resources
+    print(ex.format_table(choice.candidates, names))
     print(
         f"cheapest within {budget.text}: {doc['fixed']['name']} "
         f"({', '.join(f'{k}={v}' for k, v in best.params.items())}): worst max |error| "
         f"{best.worst_max_abs:.4g} ({best.worst_max_pct:.4g} % of range), {res['lut']} LUT, "
         f"{res['dsp48e1']} DSP48E1"
     )
-    if overflow:
+    if choice.overflow:
         print(
             f"explore: warning: no config meeting {budget.text} fits the xc7z020 "
-            f"({', '.join(overflow)}); {path} is the smallest, for a larger device",
+            f"({', '.join(choice.overflow)}); {path} is the smallest, for a larger device",
             file=sys.stderr,
         )
     print(
@@ -358,7 +322,3 @@ def _budget(args, spec, base, base_arg, rows, names, budget, estimate, out) -> i
         f" or make rtl SPEC={args.spec} FIXED={path})"
     )
     return 0
-
-
-def _slug(text: str) -> str:
-    return clean_identifier(text.replace("%", "pct"), digit_first=True)
