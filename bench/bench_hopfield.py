@@ -11,9 +11,9 @@ import time
 
 import numpy as np
 
-from golden.hopfield import MODES, all_ternary_vectors, recall_batch_raw, recall_float
-from golden.hopfield_spec import load_hopfield_spec
-from golden.spec_source import builtin_names
+from octofuzz.golden.hopfield import MODES, all_ternary_vectors, recall_batch_raw, recall_float
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.golden.spec_source import builtin_names
 
 __all__ = ["main"]
 

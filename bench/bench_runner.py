@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""The cocotb build cache of :mod:`sim.runner`: a cached re-run beside the build it skips.
+"""The cocotb build cache of :mod:`octofuzz.sim.runner`: a cached re-run beside the build it skips.
 
 ``.venv/bin/python -m bench bench_runner``. On the toy stream adder, in a fresh build root:
 
@@ -19,9 +19,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from hw.emit import emit_sv
-from sim import runner
-from sim.toy_adder import StreamAdder
+from octofuzz.hw.emit import emit_sv
+from octofuzz.sim import runner
+from octofuzz.sim.toy_adder import StreamAdder
 
 __all__ = ["main"]
 
@@ -32,7 +32,7 @@ def _timed_run(root: Path, sv: Path, **kwargs) -> float:
         name="toy-adder",
         sources=[sv],
         toplevel="toy_adder",
-        test_module="sim.tb_toy_adder",
+        test_module="octofuzz.sim.tb_toy_adder",
         build_root=root / "sim",
         **kwargs,
     )

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from golden.hopfield_spec import HopfieldSpec
+from octofuzz.golden.hopfield_spec import HopfieldSpec
 
 __all__ = [
     "MODES",

@@ -19,8 +19,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from golden.errors import SpecError, shown_key
-from golden.spec_source import load_source
+from octofuzz.golden.errors import SpecError, shown_key
+from octofuzz.golden.spec_source import load_source
 
 __all__ = [
     "HopfieldSpec",
@@ -58,7 +58,7 @@ class HopfieldSpec:
 
 def load_hopfield_spec(path_or_builtin_name: str | Path) -> HopfieldSpec:
     """Load and validate a Hopfield spec from a TOML path or a built-in name
-    (:mod:`golden.spec_source`, kind ``hopfield``)."""
+    (:mod:`octofuzz.golden.spec_source`, kind ``hopfield``)."""
     src = load_source(path_or_builtin_name, "hopfield")
     return parse_hopfield_spec(src.toml(), source=src.source, source_sha256=src.sha256)
 

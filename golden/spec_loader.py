@@ -2,8 +2,8 @@
 """Load and validate a fuzzy spec: TOML (``docs/spec-format.md``) or MATLAB ``.fis``.
 
 ``load_spec(path_or_name)`` accepts a file path or the name of a built-in spec
-(``paper`` = ``golden/specs/fuzzy/paper.toml``, see :mod:`golden.spec_source`). Every
-problem is reported as a :class:`golden.errors.SpecError` with one line
+(``paper`` = ``golden/specs/fuzzy/paper.toml``, see :mod:`octofuzz.golden.spec_source`). Every
+problem is reported as a :class:`octofuzz.golden.errors.SpecError` with one line
 ``FILE: FIELD: reason``, where FIELD is a TOML path such as ``inputs[0].sets.NS`` or
 ``rules.rows[12][3]`` (indices count from 0, like TOML arrays).
 """
@@ -15,9 +15,9 @@ import re
 from pathlib import Path
 from typing import Any
 
-from golden.errors import SpecError, shown_key
-from golden.names import check_variable_names
-from golden.spec import (
+from octofuzz.golden.errors import SpecError, shown_key
+from octofuzz.golden.names import check_variable_names
+from octofuzz.golden.spec import (
     AGGREGATION_METHODS,
     AND_METHODS,
     DEFUZZ_METHODS,
@@ -28,7 +28,7 @@ from golden.spec import (
     Rule,
     Variable,
 )
-from golden.spec_source import load_source
+from octofuzz.golden.spec_source import load_source
 
 __all__ = [
     "DEFAULT_RESOLUTION",
@@ -60,10 +60,10 @@ _NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 def load_spec(path_or_name: str | Path) -> FisSpec:
     """Load, validate and return the spec at a path (``.toml`` or ``.fis``) or a built-in name
-    (:mod:`golden.spec_source`, kind ``fuzzy``)."""
+    (:mod:`octofuzz.golden.spec_source`, kind ``fuzzy``)."""
     src = load_source(path_or_name, "fuzzy")
     if src.path.suffix.lower() == ".fis":
-        from golden.fis_matlab import parse_fis  # local import: only .fis users need it
+        from octofuzz.golden.fis_matlab import parse_fis  # local import: only .fis users need it
 
         return parse_fis(src.data, label=src.label, source=src.source, source_sha256=src.sha256)
     return spec_from_mapping(
@@ -384,7 +384,7 @@ def spec_from_mapping(
 
 def validate_spec(spec: FisSpec, *, label: str = "<spec>") -> FisSpec:
     """Re-validate a :class:`FisSpec` built in code (e.g. from ``.fis``) through its TOML form."""
-    from golden.spec_toml import spec_to_mapping
+    from octofuzz.golden.spec_toml import spec_to_mapping
 
     checked = spec_from_mapping(
         spec_to_mapping(spec), label=label, source=spec.source, source_sha256=spec.source_sha256

@@ -6,9 +6,9 @@ kind and nothing is parsed to find it: ``paper`` is ``golden/specs/fuzzy/paper.t
 ``hopfield-paper`` is ``golden/specs/hopfield/hopfield-paper.toml``, ``harvester-paper``
 is ``golden/specs/harvester/harvester-paper.toml``, ``paper-q`` is
 ``golden/configs/paper-q.toml``. :func:`load_source` resolves an argument and reads it;
-each kind's parser (:mod:`golden.spec_loader`, :mod:`golden.hopfield_spec`,
-:mod:`golden.harvester`, :mod:`golden.fixed.config`) then validates the content. Every
-problem is one line ``ARGUMENT: FIELD: reason`` (FIELD ``spec`` or ``config``, ``file``,
+each kind's parser (:mod:`octofuzz.golden.spec_loader`, :mod:`octofuzz.golden.hopfield_spec`,
+:mod:`octofuzz.harvester.model`, :mod:`octofuzz.golden.fixed.config`) then validates the content.
+Every problem is one line ``ARGUMENT: FIELD: reason`` (FIELD ``spec`` or ``config``, ``file``,
 ``toml``).
 """
 
@@ -20,7 +20,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from golden.errors import ConfigError, SpecError
+from octofuzz.golden.errors import ConfigError, SpecError
 
 __all__ = [
     "KIND_DIRS",

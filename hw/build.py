@@ -3,14 +3,15 @@
 
 Used by ``octofuzz rtl`` and ``octofuzz synth``. Per fixed config: the stream core
 ``octofuzz_<config>.sv``, its AXI4-Lite register block ``octofuzz_<config>_axil_regs.sv`` and
-the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`hw.verilog_top`), its
+the thin Verilog-2001 Vivado top ``octofuzz_<config>_axil.v`` (:mod:`octofuzz.hw.verilog_top`), its
 AXI4-Stream block ``octofuzz_<config>_axis_core.sv`` and top ``octofuzz_<config>_axis.v``;
 per Hopfield spec its core, its bus module and top (same names); per
 ``--mexhat WIDTHxHEIGHT`` the Mexican-hat video core ``octofuzz_mexhat_<W>x<H>.sv`` and its
 AXI4-Stream video top ``octofuzz_mexhat_<W>x<H>_axis.sv``; then
 ``octofuzz_regs.h``, ``regmap.md``, one SystemRDL ``<core>.rdl`` per register map
-(:mod:`hw.systemrdl`), the Vivado scripts and board constraints in ``vivado/``
-(:mod:`hw.vivado`), a FuseSoC ``<core>.core`` per AXI4-Lite core (:mod:`hw.fusesoc`), a
+(:mod:`octofuzz.hw.systemrdl`), the Vivado scripts and board constraints in ``vivado/``
+(:mod:`octofuzz.hw.vivado`), a FuseSoC ``<core>.core`` per AXI4-Lite core
+(:mod:`octofuzz.hw.fusesoc`), a
 Verilator waiver file ``<module>.vlt`` beside each Amaranth-emitted ``.sv`` and
 ``manifest.json``. Every input is loaded and validated before the first file is written; each
 file is written atomically.
@@ -22,8 +23,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from golden.errors import UserError
-from golden.names import clean_identifier
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.names import clean_identifier
 
 __all__ = [
     "CoreBuild",
@@ -68,21 +69,21 @@ def _module_name(text: str) -> str:
 
 
 def make_core(source):
-    """THE core factory: the stream core for ``source`` — :class:`golden.fixed.FixedConstants`
-    (``FuzzyWavgCore`` or ``FuzzyCentroidCore`` by its ``architecture``) or a
-    :class:`golden.hopfield_spec.HopfieldSpec` (``HopfieldCore``). Its schedule without
-    building it: :func:`hw.plans.plan_for`."""
+    """THE core factory: the stream core for ``source`` —
+    :class:`octofuzz.golden.fixed.FixedConstants` (``FuzzyWavgCore`` or ``FuzzyCentroidCore`` by its
+    ``architecture``) or a :class:`octofuzz.golden.hopfield_spec.HopfieldSpec` (``HopfieldCore``).
+    Its schedule without building it: :func:`octofuzz.hw.plans.plan_for`."""
     arch = getattr(source, "architecture", None)
     if arch == "wavg":
-        from hw.fuzzy_wavg import FuzzyWavgCore
+        from octofuzz.hw.fuzzy_wavg import FuzzyWavgCore
 
         return FuzzyWavgCore(constants=source)
     if arch == "centroid":
-        from hw.fuzzy_centroid import FuzzyCentroidCore
+        from octofuzz.hw.fuzzy_centroid import FuzzyCentroidCore
 
         return FuzzyCentroidCore(constants=source)
     if arch is None and hasattr(source, "neurons"):
-        from hw.hopfield import HopfieldCore
+        from octofuzz.hw.hopfield import HopfieldCore
 
         return HopfieldCore(spec=source)
     raise ValueError(f"no RTL core for architecture {arch!r}")
@@ -90,11 +91,11 @@ def make_core(source):
 
 def core_signature(source):
     """The ports of ``make_core(source)`` without building the core (a ``wiring.Signature``)."""
-    from hw.payload import hopfield_payload_layouts, stream_core_signature
+    from octofuzz.hw.payload import hopfield_payload_layouts, stream_core_signature
 
     if getattr(source, "architecture", None) is None and hasattr(source, "neurons"):
         return stream_core_signature(*hopfield_payload_layouts(source))
-    from hw.fuzzy_common import stream_signature
+    from octofuzz.hw.fuzzy_common import stream_signature
 
     return stream_signature(source)
 
@@ -120,15 +121,17 @@ def core_ports(component) -> list[dict]:
 
 def _load_hopfield(hspec_arg: str):
     try:
-        from golden.hopfield_spec import load_hopfield_spec
+        from octofuzz.golden.hopfield_spec import load_hopfield_spec
     except ImportError as exc:
         raise UserError(
-            f"--hopfield {hspec_arg}: golden.hopfield_spec is not available ({exc})"
+            f"--hopfield {hspec_arg}: octofuzz.golden.hopfield_spec is not available ({exc})"
         ) from None
     try:
-        import hw.hopfield as hw_hopfield
+        import octofuzz.hw.hopfield as hw_hopfield
     except ImportError as exc:
-        raise UserError(f"--hopfield {hspec_arg}: hw.hopfield is not available ({exc})") from None
+        raise UserError(
+            f"--hopfield {hspec_arg}: octofuzz.hw.hopfield is not available ({exc})"
+        ) from None
     spec = load_hopfield_spec(hspec_arg)
     core = make_core(spec)
     if hasattr(hw_hopfield, "core_name"):
@@ -140,7 +143,7 @@ def _load_hopfield(hspec_arg: str):
 
 def parse_frame_size(text: str) -> tuple[int, int]:
     """``"640x360"`` -> (640, 360), checked against the Mexican-hat core's limits."""
-    from hw.mexhat import MAX_HEIGHT, MAX_WIDTH
+    from octofuzz.hw.mexhat import MAX_HEIGHT, MAX_WIDTH
 
     m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
     if not m:
@@ -163,18 +166,18 @@ def build_rtl(
     mexhat_args: list[str] = (),
 ) -> RtlBuild:
     """Emit all RTL for the spec and configs into ``out_dir`` (see the module docstring)."""
-    from golden.atomic_write import write_text_atomic
-    from golden.fixed import build_constants, load_fixed_config
-    from golden.spec_loader import load_spec
-    from hw import checks
-    from hw.axil import STREAM_TOP_WAIVERS, AxiLiteFuzzy, render_axil_top
-    from hw.axil_regfile import BUS_WAIVERS
-    from hw.axis import AxiStreamFuzzy, render_axis_top
-    from hw.emit import emit_sv, tool_versions, write_manifest
-    from hw.fusesoc import write_core_files
-    from hw.regmap import fuzzy_register_map, render_c_header, render_markdown
-    from hw.systemrdl import render_systemrdl
-    from hw.vivado import write_vivado_files
+    from octofuzz.golden.atomic_write import write_text_atomic
+    from octofuzz.golden.fixed import build_constants, load_fixed_config
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.hw import checks
+    from octofuzz.hw.axil import STREAM_TOP_WAIVERS, AxiLiteFuzzy, render_axil_top
+    from octofuzz.hw.axil_regfile import BUS_WAIVERS
+    from octofuzz.hw.axis import AxiStreamFuzzy, render_axis_top
+    from octofuzz.hw.emit import emit_sv, tool_versions, write_manifest
+    from octofuzz.hw.fusesoc import write_core_files
+    from octofuzz.hw.regmap import fuzzy_register_map, render_c_header, render_markdown
+    from octofuzz.hw.systemrdl import render_systemrdl
+    from octofuzz.hw.vivado import write_vivado_files
 
     out_dir = Path(out_dir)
     # ---- load and validate everything first (frame sizes before any core is built)
@@ -204,8 +207,8 @@ def build_rtl(
         hopfield.append((arg, hspec, core, name))
     mexhat = []
     if mexhat_args:
-        from golden.vision.mexhat_fixed import mexhat_constants
-        from hw.mexhat import MexhatCore
+        from octofuzz.golden.mexhat_fixed import mexhat_constants
+        from octofuzz.hw.mexhat import MexhatCore
 
         constants = mexhat_constants()
         for arg, (width, height) in zip(mexhat_args, sizes, strict=True):
@@ -268,7 +271,7 @@ def build_rtl(
             )
         )
     for _arg, hspec, core, name in hopfield:
-        from hw.hopfield_axil import AxiLiteHopfield, hopfield_register_map
+        from octofuzz.hw.hopfield_axil import AxiLiteHopfield, hopfield_register_map
 
         sv = emit_sv(core, name=name, out_dir=out_dir)
         files += [sv, checks.write_waivers(sv)]
@@ -300,7 +303,7 @@ def build_rtl(
             )
         )
     for _arg, core, name in mexhat:
-        from hw.mexhat import render_axis_video_top
+        from octofuzz.hw.mexhat import render_axis_video_top
 
         sv = emit_sv(core, name=name, out_dir=out_dir)
         top = write_text_atomic(

@@ -16,7 +16,7 @@ wires (which would be Verilator UNUSEDSIGNAL warnings).
 What is SystemVerilog about the result: it is Verilog-2005 text (which is a
 subset of IEEE 1800-2017) checked to compile as SystemVerilog: no port is
 named with an SV keyword (refused here), internal names that collide with
-one are escaped by Yosys (``\\logic``), and :mod:`hw.checks` compiles every
+one are escaped by Yosys (``\\logic``), and :mod:`octofuzz.hw.checks` compiles every
 file with pyslang (SV-2017) and Verilator.
 """
 
@@ -34,9 +34,9 @@ from amaranth.back import rtlil
 from amaranth.hdl import Value, ValueCastable
 from amaranth.lib import wiring
 
-from golden.atomic_write import write_text_atomic
-from golden.names import SV_KEYWORDS
-from golden.tool_versions import RTL_TOOLS, tool_versions
+from octofuzz.golden.atomic_write import write_text_atomic
+from octofuzz.golden.names import SV_KEYWORDS
+from octofuzz.golden.tool_versions import RTL_TOOLS, tool_versions
 
 __all__ = [
     "SV_KEYWORDS",

@@ -9,7 +9,7 @@ Plain YAML text (no YAML library at run time), next to the files it lists; VLNV
 - ``sim``: a Verilated C++ model of the top (``mode: cc``, ``--trace``) for a user's own
   harness; octofuzz's own cosimulation is cocotb (``octofuzz cosim``, ``make test``);
 - ``synth``: Vivado synthesis (``pnr: none``) of the block design with this core, built by
-  ``vivado/block_design.tcl`` as a ``tclSource`` hook (:mod:`hw.vivado`), top
+  ``vivado/block_design.tcl`` as a ``tclSource`` hook (:mod:`octofuzz.hw.vivado`), top
   ``octofuzz_wrapper``, part ``xc7z020clg400-1`` (PYNQ-Z2, Zybo Z7-20).
 
 ``fusesoc --cores-root build/rtl run --target=lint octofuzz:cores:<core>``.
@@ -89,7 +89,7 @@ def render_core_file(
 
 
 def write_core_files(out_dir, cores, write, *, version: str, block_design: Path) -> list[Path]:
-    """``<core>.core`` for each core with an AXI4-Lite top (:class:`hw.build.CoreBuild`);
+    """``<core>.core`` for each core with an AXI4-Lite top (:class:`octofuzz.hw.build.CoreBuild`);
     ``write(path, text)`` writes one file and returns its path."""
     out_dir = Path(out_dir)
     files = []

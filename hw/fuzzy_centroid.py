@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """Folded ``centroid`` fuzzy controller core (discretised Mamdani, docs/fixed-point.md C6'-C12).
 
-Structure, all from :class:`golden.fixed.FixedConstants`:
+Structure, all from :class:`octofuzz.golden.fixed.FixedConstants`:
 
     front end (folded, :class:`FrontEndPlan`): ROM (BRAM, output register held) -> one step
         per clock: the step's rule strength(s) (memberships muxed from the held ROM words,
@@ -35,9 +35,9 @@ from dataclasses import dataclass
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, signed, unsigned
 from amaranth.lib import memory, wiring
 
-from golden.names import NO_RULE_FIRED, saturated_name
-from hw.divider import RoundBitDivider
-from hw.fuzzy_common import (
+from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
+from octofuzz.hw.divider import RoundBitDivider
+from octofuzz.hw.fuzzy_common import (
     check_supported,
     clamp_output,
     max_value,
@@ -46,8 +46,8 @@ from hw.fuzzy_common import (
     shape_of,
     stream_signature,
 )
-from hw.pipeline import Pipeline, Staged
-from hw.plans import CentroidPlan, lane_slots
+from octofuzz.hw.pipeline import Pipeline, Staged
+from octofuzz.hw.plans import CentroidPlan, lane_slots
 
 __all__ = ["FuzzyCentroidCore"]
 
@@ -253,9 +253,10 @@ class _LaneBuilder:
 
 
 class FuzzyCentroidCore(wiring.Component):
-    """``centroid`` core for one spec + fixed config (``constants`` from golden.fixed).
+    """``centroid`` core for one spec + fixed config (``constants`` from octofuzz.golden.fixed).
 
-    Ports as :class:`hw.fuzzy_wavg.FuzzyWavgCore` (:func:`hw.fuzzy_common.stream_signature`).
+    Ports as :class:`octofuzz.hw.fuzzy_wavg.FuzzyWavgCore`
+    (:func:`octofuzz.hw.fuzzy_common.stream_signature`).
     ``latency``: clocks from an accepted input to its ``o.valid`` on an idle core;
     ``ii``: clocks between accepted inputs in a full stream without backpressure.
     """

@@ -2,15 +2,15 @@
 """Parts shared by the two fuzzy controller cores (docs/fixed-point.md steps 1-5 and W9/C12).
 
 * :func:`stream_signature` — the cores' ports: ``i`` / ``o`` streams (``amaranth.lib.stream``,
-  AXI-Stream style valid/ready) with the payloads of :mod:`hw.payload`.
+  AXI-Stream style valid/ready) with the payloads of :mod:`octofuzz.hw.payload`.
 * :func:`build_front_end` — saturation flags (step 1), membership ROMs (step 2, one
   BRAM-friendly ROM per input with a non-transparent, enabled read port), rule strengths
   (steps 3a + 4, ``and = "min"``).
 * :func:`finish_output` — sign, clamp and no-rule midpoint of one output (W9 / C12).
 * :func:`build_sparse_front_end` — steps 1-4 for the active windows only
-  (:class:`hw.plans.SparseWindows`).
+  (:class:`octofuzz.hw.plans.SparseWindows`).
 
-Every number comes from :class:`golden.fixed.FixedConstants`; nothing is recomputed here.
+Every number comes from :class:`octofuzz.golden.fixed.FixedConstants`; nothing is recomputed here.
 """
 
 from __future__ import annotations
@@ -19,11 +19,11 @@ from amaranth.hdl import Const, Module, Mux, Value, signed, unsigned
 from amaranth.lib import memory
 from amaranth.lib.wiring import Signature
 
-from golden.errors import ConfigError
-from golden.qformat import QFormat
-from hw.payload import fuzzy_payload_layouts, stream_core_signature
-from hw.pipeline import Pipeline, Staged
-from hw.plans import ROM_STAGE, SparseWindows
+from octofuzz.golden.errors import ConfigError
+from octofuzz.golden.qformat import QFormat
+from octofuzz.hw.payload import fuzzy_payload_layouts, stream_core_signature
+from octofuzz.hw.pipeline import Pipeline, Staged
+from octofuzz.hw.plans import ROM_STAGE, SparseWindows
 
 __all__ = [
     "ROM_STAGE",
@@ -49,7 +49,7 @@ def shape_of(fmt: QFormat):
 def stream_signature(c) -> Signature:
     """Ports: ``i`` (stream in, payload = the raw input words) and ``o`` (stream out,
     payload = the raw output words, ``<input>_saturated`` per input, ``no_rule_fired``);
-    both payloads are :func:`hw.payload.fuzzy_payload_layouts` (fields LSB first)."""
+    both payloads are :func:`octofuzz.hw.payload.fuzzy_payload_layouts` (fields LSB first)."""
     return stream_core_signature(*fuzzy_payload_layouts(c))
 
 

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Fully pipelined ``wavg`` fuzzy controller core: one inference accepted per clock.
 
-Implements docs/fixed-point.md steps 1-5 and W6-W9 from :class:`golden.fixed.FixedConstants`.
-Structure (all widths and tables from the constants):
+Implements docs/fixed-point.md steps 1-5 and W6-W9 from
+:class:`octofuzz.golden.fixed.FixedConstants`. Structure (all widths and tables from the constants):
 
     ROM (BRAM, 1 clk) -> min per rule -> adder trees (den, one sum per distinct rule group)
     -> constant multiplies (DSP48) -> signed sum per distinct numerator -> |num|
@@ -14,13 +14,13 @@ share one sum; equal ``(group, |centroid|)`` products share one multiplier; outp
 per-rule coefficient vectors are equal or opposite (``dW3R = -dW1R`` in the paper) share one
 numerator and one divider, the sign being applied per output before its clamp.
 
-Handshake: the last stage feeds a :class:`hw.skid.SkidBuffer` whose registered ``i.ready`` is
-the pipeline enable ``en`` (every stage advances at once, ``i.ready = en``): ``en`` is one
-flip-flop driving the clock enables of the whole datapath (no logic between ``o.ready`` and
-them, so a consumer's ready never lands on that high fan-out net), and ``o.valid``,
-``o.payload`` and ``i.ready`` are registers (no combinational path from ``o.ready`` to
-``i.ready`` or ``o.valid``). A stall holds every stage; the skid register catches the result that was
-already on its way. Synchronous reset clears the valid bits only.
+Handshake: the last stage feeds a :class:`octofuzz.hw.skid.SkidBuffer` whose registered ``i.ready``
+is the pipeline enable ``en`` (every stage advances at once, ``i.ready = en``): ``en`` is one
+flip-flop driving the clock enables of the whole datapath (no logic between ``o.ready`` and them, so
+a consumer's ready never lands on that high fan-out net), and ``o.valid``, ``o.payload`` and
+``i.ready`` are registers (no combinational path from ``o.ready`` to ``i.ready`` or ``o.valid``). A
+stall holds every stage; the skid register catches the result that was already on its way.
+Synchronous reset clears the valid bits only.
 """
 
 from __future__ import annotations
@@ -28,18 +28,18 @@ from __future__ import annotations
 from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, unsigned
 from amaranth.lib import memory, wiring
 
-from golden.names import NO_RULE_FIRED, saturated_name
-from hw.divider import divide_pipelined
-from hw.fuzzy_common import (
+from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
+from octofuzz.hw.divider import divide_pipelined
+from octofuzz.hw.fuzzy_common import (
     build_front_end,
     build_sparse_front_end,
     check_supported,
     finish_output,
     stream_signature,
 )
-from hw.pipeline import Pipeline, Staged
-from hw.plans import WavgPlan, share_pair_sums
-from hw.skid import SkidBuffer
+from octofuzz.hw.pipeline import Pipeline, Staged
+from octofuzz.hw.plans import WavgPlan, share_pair_sums
+from octofuzz.hw.skid import SkidBuffer
 
 __all__ = ["FuzzyWavgCore"]
 
@@ -78,12 +78,13 @@ def _signed_tree(p: Pipeline, terms: list[tuple[Staged, int]], *, name: str):
 
 
 class FuzzyWavgCore(wiring.Component):
-    """``wavg`` core for one spec + fixed config (``constants`` from golden.fixed).
+    """``wavg`` core for one spec + fixed config (``constants`` from octofuzz.golden.fixed).
 
-    Ports (:func:`hw.fuzzy_common.stream_signature`): ``i`` (payload: the raw input words)
+    Ports (:func:`octofuzz.hw.fuzzy_common.stream_signature`): ``i`` (payload: the raw input words)
     and ``o`` (payload: raw outputs, ``<input>_saturated``, ``no_rule_fired``), streams of
     ``amaranth.lib.stream``. ``latency`` = clocks from an accepted input to its ``o.valid``
-    when never stalled, ``ii = 1``: from :class:`hw.plans.WavgPlan`, checked while building.
+    when never stalled, ``ii = 1``: from :class:`octofuzz.hw.plans.WavgPlan`, checked while
+    building.
     """
 
     def __init__(self, *, constants):

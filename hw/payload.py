@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: MIT
 """Stream payloads of the cores as Amaranth ``StructLayout``\\ s, from the one definition.
 
-Each core's payload layout is defined once, in :mod:`golden.vectors.layout` (the vector
+Each core's payload layout is defined once, in :mod:`octofuzz.golden.vectors.layout` (the vector
 files' word layout: fields LSB first, signed fields in two's complement); this module only
-turns a :class:`~golden.vectors.layout.WordLayout` into the equivalent ``StructLayout``
+turns a :class:`~octofuzz.golden.vectors.layout.WordLayout` into the equivalent ``StructLayout``
 (same names, widths, signedness and order), so the core's ``i`` / ``o`` stream ports, the
 vector files and the cosimulation records cannot disagree.
 """
@@ -14,7 +14,7 @@ from amaranth.hdl import signed, unsigned
 from amaranth.lib import data, stream
 from amaranth.lib.wiring import In, Out, Signature
 
-from golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
+from octofuzz.golden.vectors.layout import WordLayout, fuzzy_layouts, hopfield_layouts
 
 __all__ = [
     "struct_layout",
@@ -37,13 +37,14 @@ def stream_core_signature(in_layout: data.StructLayout, out_layout: data.StructL
 
 
 def fuzzy_payload_layouts(constants) -> tuple[data.StructLayout, data.StructLayout]:
-    """(input, output) payloads of a fuzzy core (:func:`golden.vectors.layout.fuzzy_layouts`)."""
+    """(input, output) payloads of a fuzzy core
+    (:func:`octofuzz.golden.vectors.layout.fuzzy_layouts`)."""
     word_in, word_out = fuzzy_layouts(constants)
     return struct_layout(word_in), struct_layout(word_out)
 
 
 def hopfield_payload_layouts(spec) -> tuple[data.StructLayout, data.StructLayout]:
     """(input, output) payloads of a Hopfield core
-    (:func:`golden.vectors.layout.hopfield_layouts`)."""
+    (:func:`octofuzz.golden.vectors.layout.hopfield_layouts`)."""
     word_in, word_out = hopfield_layouts(spec)
     return struct_layout(word_in), struct_layout(word_out)

@@ -1,14 +1,14 @@
 # SPDX-License-Identifier: MIT
 """Plans of the fuzzy cores: what to build and when each result is valid (pure Python).
 
-A plan is computed from :class:`golden.fixed.FixedConstants` alone, with no Amaranth
+A plan is computed from :class:`octofuzz.golden.fixed.FixedConstants` alone, with no Amaranth
 import: the sums, products, dividers and ROM tables a core needs, and its schedule —
 ``latency`` (clocks from an accepted input to its output valid, never stalled) and ``ii``
 (clocks between accepted inputs at full rate). Everything that only needs the schedule
 (register maps, the AXI4-Stream top's tlast FIFO, the benches) reads the plan; the cores
 build from it and check, while elaborating, that the netlist's last stage is the plan's.
 
-Stage arithmetic mirrors :class:`hw.pipeline.Pipeline`: a register adds one stage,
+Stage arithmetic mirrors :class:`octofuzz.hw.pipeline.Pipeline`: a register adds one stage,
 :func:`tree_stage` / :func:`signed_tree_stage` count the registered levels of a reduction.
 """
 
@@ -43,7 +43,7 @@ FE_LEAD = 2
 
 
 def tree_stage(stages: list[int], levels_per_stage: int = 2) -> int:
-    """Stage of :meth:`hw.pipeline.Pipeline.tree` over operands valid in ``stages``: a
+    """Stage of :meth:`octofuzz.hw.pipeline.Pipeline.tree` over operands valid in ``stages``: a
     register every ``levels_per_stage`` levels while more than one value is left, and the
     registered result."""
     stage, n, depth = max(stages), len(stages), 0
@@ -257,7 +257,7 @@ class FrontEndPlan:
 
     ``steps`` clocks per inference, ``slots`` rule strengths per clock.
 
-    * ``sparse`` (:func:`hw.fuzzy_common.sparse_windows` applies, e.g. the paper): one set
+    * ``sparse`` (:func:`octofuzz.hw.fuzzy_common.sparse_windows` applies, e.g. the paper): one set
       combination of the active windows per step (``slots = 1``, ``steps`` = combinations);
       its rule and that rule's groups come from a table ROM addressed by (step, first sets).
       A rule outside the windows has a zero membership, so ``w_r = 0`` adds nothing to a max.
@@ -452,9 +452,9 @@ class CentroidPlan:
 
 
 class HopfieldPlan:
-    """Schedule of :class:`hw.hopfield.HopfieldCore` (one vector at a time, data dependent):
-    ``o.valid`` rises ``latency(I)`` clocks after the accepting edge for ``I`` iterations
-    run; back to back with ``o.ready`` high a vector takes ``ii(I)`` clocks."""
+    """Schedule of :class:`octofuzz.hw.hopfield.HopfieldCore` (one vector at a time, data
+    dependent): ``o.valid`` rises ``latency(I)`` clocks after the accepting edge for ``I``
+    iterations run; back to back with ``o.ready`` high a vector takes ``ii(I)`` clocks."""
 
     def __init__(self, spec):
         self.neurons = spec.neurons
@@ -471,8 +471,8 @@ class HopfieldPlan:
 
 
 def plan_for(source):
-    """The plan of the core for ``source``: :class:`golden.fixed.FixedConstants` (by its
-    ``architecture``) or a :class:`golden.hopfield_spec.HopfieldSpec`."""
+    """The plan of the core for ``source``: :class:`octofuzz.golden.fixed.FixedConstants` (by its
+    ``architecture``) or a :class:`octofuzz.golden.hopfield_spec.HopfieldSpec`."""
     arch = getattr(source, "architecture", None)
     if arch == "wavg":
         return WavgPlan(source)

@@ -13,7 +13,7 @@ import random
 import numpy as np
 from amaranth.sim import Simulator
 
-from golden.names import NO_RULE_FIRED, saturated_name
+from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
 
 __all__ = ["run_stream"]
 

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""A :class:`hw.regmap.RegisterMap` as SystemRDL 2.0 (``<core>.rdl``), for users' own tooling.
+"""A :class:`octofuzz.hw.regmap.RegisterMap` as SystemRDL 2.0 (``<core>.rdl``), for users' own
+tooling.
 
 The same description that gives the Amaranth register file, ``octofuzz_regs.h`` and
 ``regmap.md`` is rendered here as one ``addrmap`` named after the core (32-bit registers,
@@ -7,7 +8,7 @@ byte offsets). The register file stays the implementation; the ``.rdl`` is a des
 (``tests/test_hw_systemrdl.py`` compiles it with systemrdl-compiler and checks it against the
 map, and runs the PeakRDL IP-XACT and markdown exporters on it).
 
-Access types (:data:`hw.regmap.ACCESS`) in SystemRDL terms:
+Access types (:data:`octofuzz.hw.regmap.ACCESS`) in SystemRDL terms:
 
 - ``ro``: ``sw = r; hw = w`` (a hardware value), or ``hw = na`` with ``reset`` = the constant for
   constant registers (MAGIC, ID, INFO, ...);
@@ -23,7 +24,7 @@ bits) and ``ofz_signed`` (two's complement), declared at the top of the file.
 
 from __future__ import annotations
 
-from hw.regmap import Field, Register, RegisterMap
+from octofuzz.hw.regmap import Field, Register, RegisterMap
 
 __all__ = ["UDP_FRAC_BITS", "UDP_SIGNED", "render_systemrdl"]
 

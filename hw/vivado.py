@@ -356,9 +356,9 @@ def render_selftest_xdc(board: Board) -> str:
 
 
 def write_vivado_files(out_dir, cores, rmaps, write) -> list[Path]:
-    """Write ``out_dir/vivado/*`` for ``cores`` (:class:`hw.build.CoreBuild`) whose AXI4-Lite
-    register maps are ``rmaps`` (same order as their AXI4-Lite tops); ``write(path, text)``
-    writes one file and returns its path."""
+    """Write ``out_dir/vivado/*`` for ``cores`` (:class:`octofuzz.hw.build.CoreBuild`) whose
+    AXI4-Lite register maps are ``rmaps`` (same order as their AXI4-Lite tops); ``write(path,
+    text)`` writes one file and returns its path."""
     out_dir = Path(out_dir)
     vivado = out_dir / "vivado"
     vivado.mkdir(parents=True, exist_ok=True)

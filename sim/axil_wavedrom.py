@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: MIT
 """WaveDrom diagram of the AXI4-Lite START-to-DONE sequence, from a real cosimulation trace.
 
-``python -m sim.axil_wavedrom [CONFIG]`` (default ``paper-q8-wavg``) emits the AXI4-Lite top
-as ``octofuzz rtl`` does, runs :mod:`sim.tb_axil_start` in a Verilator build with ``--trace``,
-and prints the WaveDrom JSON of the clocks from the START write to the read that sees DONE,
-sampled at each rising edge of ``aclk`` (docs/hardware.md shows it).
+``python -m octofuzz.sim.axil_wavedrom [CONFIG]`` (default ``paper-q8-wavg``) emits the AXI4-Lite
+top as ``octofuzz rtl`` does, runs :mod:`octofuzz.sim.tb_axil_start` in a Verilator build with
+``--trace``, and prints the WaveDrom JSON of the clocks from the START write to the read that sees
+DONE, sampled at each rising edge of ``aclk`` (docs/hardware.md shows it).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from sim.vcd_signals import read_vcd, value_at
+from octofuzz.sim.vcd_signals import read_vcd, value_at
 
 __all__ = ["SIGNALS", "trace_start_to_done", "wavedrom"]
 
@@ -90,11 +90,11 @@ def wavedrom(vcd: Path, *, ctrl: int, status: int, done: int) -> dict:
 
 def trace_start_to_done(config: str = "paper-q8-wavg", work: Path | None = None) -> dict:
     """Run the traced bench on ``config``'s AXI4-Lite top; return the WaveDrom dict."""
-    from golden.fixed import load_fixed_config
-    from golden.spec_loader import load_spec
-    from hw.build import build_rtl
-    from hw.ps_binding import fuzzy_core_register_map
-    from sim.runner import run_cocotb
+    from octofuzz.golden.fixed import load_fixed_config
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.hw.build import build_rtl
+    from octofuzz.hw.ps_binding import fuzzy_core_register_map
+    from octofuzz.sim.runner import run_cocotb
 
     work = Path(work or tempfile.mkdtemp(prefix="octofuzz-wavedrom-"))
     spec = load_spec("paper")
@@ -119,7 +119,7 @@ def trace_start_to_done(config: str = "paper-q8-wavg", work: Path | None = None)
         name=f"{built.name}-axil-waves",
         sources=[built.axil_regs, built.axil_top],
         toplevel=f"{built.name}_axil",
-        test_module="sim.tb_axil_start",
+        test_module="octofuzz.sim.tb_axil_start",
         extra_env={"OCTOFUZZ_START_CONFIG": str(cfg), "COCOTB_LOG_LEVEL": "WARNING"},
         waves=True,
     )

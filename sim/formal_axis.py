@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""Formal harnesses of the AXI4-Stream logic: the skid buffer (:mod:`hw.skid`).
+"""Formal harnesses of the AXI4-Stream logic: the skid buffer (:mod:`octofuzz.hw.skid`).
 
 The producer side is free under the AXI4-Stream source rules (``stream_handshake`` with
 ``SOURCE_IS_DUT = 0``: valid held until ready, payload stable while stalled, nothing valid
@@ -14,8 +14,8 @@ from __future__ import annotations
 
 from amaranth.hdl import Cat, Const, Instance, Module, Signal, Value
 
-from sim.formal import FormalTask, run_yosys
-from sim.formal_axil import flat_ports, formal_task
+from octofuzz.sim.formal import FormalTask, run_yosys
+from octofuzz.sim.formal_axil import flat_ports, formal_task
 
 __all__ = ["comb_paths", "skid_tasks", "stream_checks", "stream_top_tasks"]
 
@@ -52,7 +52,7 @@ def skid_tasks(*, width: int = 8, depth: int = 20, prefix: str = "skid") -> dict
     """``stream`` (BMC to ``depth``; k-induction does not close: a payload may wait in the
     skid register behind a consumer that never becomes ready) and ``cover`` tasks of a
     ``width``-bit SkidBuffer."""
-    from hw.skid import SkidBuffer
+    from octofuzz.hw.skid import SkidBuffer
 
     def attach(m, p):
         stream_checks(m, p, i="i", o="o", width=width, max_fill=2)
@@ -126,7 +126,7 @@ def _order(m, name, clocked, *, src, dst, max_fill, chain=None):
 
 
 def _top_probes(bus) -> dict:
-    """Registers of :class:`hw.axis.AxiStreamFuzzy` the invariants name: each skid buffer's
+    """Registers of :class:`octofuzz.hw.axis.AxiStreamFuzzy` the invariants name: each skid buffer's
     ready, output valid, skid valid and both beats; the tlast FIFO's level and slots."""
     probes = {}
     for side in ("in", "out"):
@@ -145,13 +145,13 @@ def stream_top_tasks(
     constants, *, latency: int = 2, ii: int = 1, depth: int = 20, prefix: str = "axis"
 ) -> dict[str, FormalTask]:
     """``stream_in``, ``stream_out``, ``stream_tlast`` (k-induction, depth ``INDUCTION_DEPTH``)
-    and ``cover`` (to ``depth``) tasks of :class:`hw.axis.AxiStreamFuzzy` around a
-    :class:`sim.formal_axil.CoreStub` of ``constants`` (``latency`` / ``ii``: the stub's,
+    and ``cover`` (to ``depth``) tasks of :class:`octofuzz.hw.axis.AxiStreamFuzzy` around a
+    :class:`octofuzz.sim.formal_axil.CoreStub` of ``constants`` (``latency`` / ``ii``: the stub's,
     which size the tlast FIFO; the stub holds at most ceil(latency / ii) inputs).
 
     Checked: s_axis is taken under the source rules and m_axis obeys them (tvalid low in every
     reset clock); the core sees the s_axis inputs in order and unchanged (fields sliced as
-    :func:`hw.axis.stream_packing` places them), m_axis carries the core's results in order
+    :func:`octofuzz.hw.axis.stream_packing` places them), m_axis carries the core's results in order
     and unchanged (same), and each beat's tlast comes out with its own result. Induction
     closes with white-box invariants (``stream.sv``): the register slots between the two
     ends of each check hold exactly the beats inside, the tracked beat in its place; each
@@ -159,8 +159,8 @@ def stream_top_tasks(
     the tlast FIFO holds one entry per input in flight in the core, at most its depth."""
     import math
 
-    from hw.axis import AxiStreamFuzzy, stream_packing
-    from sim.formal_axil import CoreStub, FormalDut
+    from octofuzz.hw.axis import AxiStreamFuzzy, stream_packing
+    from octofuzz.sim.formal_axil import CoreStub, FormalDut
 
     c = constants
     packing = stream_packing(c)
@@ -206,7 +206,7 @@ def stream_top_tasks(
             i_i_m_ready=core_m[1],
             o_inflight=inflight,
         )
-        results = [Value.cast(p["f_core_o__payload"])]  # outputs, flags (hw.payload)
+        results = [Value.cast(p["f_core_o__payload"])]  # outputs, flags (octofuzz.hw.payload)
         m.submodules.hs_core_m = Instance(
             "stream_handshake",
             p_WIDTH=len(Cat(*results)),

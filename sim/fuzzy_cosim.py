@@ -1,20 +1,20 @@
 # SPDX-License-Identifier: MIT
 """RTL-vs-golden cosimulation of the fuzzy controller cores (both architectures).
 
-The device under test is the *emitted* SystemVerilog of the core (``hw.emit.emit_sv``, the
+The device under test is the *emitted* SystemVerilog of the core (``octofuzz.hw.emit.emit_sv``, the
 same text ``make rtl`` writes). Its ports are the ``i`` / ``o`` streams of
-:func:`hw.fuzzy_common.stream_signature` (``i__valid`` / ``i__ready`` / ``i__payload``,
+:func:`octofuzz.hw.fuzzy_common.stream_signature` (``i__valid`` / ``i__ready`` / ``i__payload``,
 ``o__valid`` / ``o__ready`` / ``o__payload``), so the generic stream benches
-(:mod:`sim.tb_stream_vectors`, cocotb) and the batched C++ harness (:mod:`sim.harness`)
-drive every core the same way.
+(:mod:`octofuzz.sim.tb_stream_vectors`, cocotb) and the batched C++ harness
+(:mod:`octofuzz.sim.harness`) drive every core the same way.
 
-Payload layouts: :func:`golden.vectors.layout.fuzzy_layouts`, the one definition the core's
+Payload layouts: :func:`octofuzz.golden.vectors.layout.fuzzy_layouts`, the one definition the core's
 ports are made from (in = the raw input words; out = every output raw word, every
 ``<input>_saturated`` flag, then ``no_rule_fired``; first field in the low bits). The
-expected payload is packed from :meth:`golden.fixed.FixedModel.infer_raw`, so every output
+expected payload is packed from :meth:`octofuzz.golden.fixed.FixedModel.infer_raw`, so every output
 bit and every flag is compared.
 
-- :func:`prepare_fuzzy_dut`: emit the core for a :class:`~golden.fixed.FixedConstants`.
+- :func:`prepare_fuzzy_dut`: emit the core for a :class:`~octofuzz.golden.fixed.FixedConstants`.
 - :func:`harness_check`: stream raw input words (chunks) through the C++ harness and compare
   with the golden model; returns a :class:`CosimReport` with the first mismatches decoded.
 - :func:`cocotb_check`: the same vectors through the cocotb benches (idle cycles,
@@ -35,12 +35,12 @@ from pathlib import Path
 
 import numpy as np
 
-from golden.atomic_write import write_text_atomic
-from golden.fixed import FixedModel
-from golden.vectors.layout import WordLayout, fuzzy_layouts
-from hw.emit import sha256_bytes, sv_text
-from sim.harness import build_stream_harness, run_stream_harness
-from sim.runner import DEFAULT_BUILD_ROOT, CocotbResults, run_cocotb
+from octofuzz.golden.atomic_write import write_text_atomic
+from octofuzz.golden.fixed import FixedModel
+from octofuzz.golden.vectors.layout import WordLayout, fuzzy_layouts
+from octofuzz.hw.emit import sha256_bytes, sv_text
+from octofuzz.sim.harness import build_stream_harness, run_stream_harness
+from octofuzz.sim.runner import DEFAULT_BUILD_ROOT, CocotbResults, run_cocotb
 
 __all__ = [
     "FuzzyDut",
@@ -86,7 +86,7 @@ def prepare_fuzzy_dut(constants, *, out_dir: Path | str | None = None) -> FuzzyD
     runs on different constants (a planted bug beside the real core) never overwrite each
     other; files are written atomically.
     """
-    from hw.build import make_core
+    from octofuzz.hw.build import make_core
 
     c = constants
     core = make_core(c)
@@ -110,7 +110,7 @@ def prepare_fuzzy_dut(constants, *, out_dir: Path | str | None = None) -> FuzzyD
 
 
 def expected_payload(dut: FuzzyDut, result) -> np.ndarray:
-    """Packed expected output records from a :class:`golden.fixed.FixedResult`."""
+    """Packed expected output records from a :class:`octofuzz.golden.fixed.FixedResult`."""
     c = dut.constants
     cols = {n: result.outputs_raw[:, o] for o, n in enumerate(c.output_names)}
     for i, n in enumerate(c.input_names):
@@ -319,7 +319,7 @@ def write_tb_config(
     backpressure: float = 0.4,
     seed: int = 1,
 ) -> Path:
-    """Vectors (+ golden expectations) and settings for :mod:`sim.tb_stream_vectors`."""
+    """Vectors (+ golden expectations) and settings for :mod:`octofuzz.sim.tb_stream_vectors`."""
     model = model if model is not None else FixedModel(dut.constants)
     x_raw = np.asarray(x_raw, dtype=np.int64)
     path = Path(path).resolve()
@@ -357,7 +357,7 @@ def cocotb_check(
     seed: int = 1,
     check: bool = True,
 ) -> CocotbResults:
-    """Run :mod:`sim.tb_stream_vectors` on ``dut`` with ``x_raw`` (raises on failure)."""
+    """Run :mod:`octofuzz.sim.tb_stream_vectors` on ``dut`` with ``x_raw`` (raises on failure)."""
     cfg = write_tb_config(
         dut,
         x_raw,
@@ -371,7 +371,7 @@ def cocotb_check(
         name=f"{dut.name}-cocotb",
         sources=dut.sources,
         toplevel=dut.name,
-        test_module="sim.tb_stream_vectors",
+        test_module="octofuzz.sim.tb_stream_vectors",
         extra_env={"OCTOFUZZ_TB_CONFIG": str(cfg)},
         testcase=testcase,
         check=check,

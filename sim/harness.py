@@ -9,8 +9,9 @@ compares every output word, in order, bit for bit. Python produces the records c
 chunk while the harness consumes them, so the golden model and the RTL run on both cores.
 
 - Records are packed by the core's one payload definition,
-  :class:`golden.vectors.layout.WordLayout` (:meth:`~golden.vectors.layout.WordLayout.pack_records`
-  / :meth:`~golden.vectors.layout.WordLayout.unpack_records`: little-endian bytes, first
+  :class:`octofuzz.golden.vectors.layout.WordLayout`
+  (:meth:`~octofuzz.golden.vectors.layout.WordLayout.pack_records`
+  / :meth:`~octofuzz.golden.vectors.layout.WordLayout.unpack_records`: little-endian bytes, first
   field at bit 0, the Amaranth ``StructLayout`` order).
 - :func:`build_stream_harness`: cached Verilator build (``build/sim/<name>-<hash>/``).
 - :func:`run_stream_harness`: feed ``(inputs, expected)`` chunks; returns
@@ -29,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.runner import build_verilated
+from octofuzz.sim.runner import build_verilated
 
 __all__ = [
     "HARNESS_CPP",

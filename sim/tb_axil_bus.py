@@ -8,7 +8,7 @@ written while BUSY (the running inference keeps the ones latched at START), and 
 interrupt (masked, raised, cleared) around one run whose START-to-DONE clocks it measures.
 
 Told everything through ``OCTOFUZZ_BUS_CONFIG`` (JSON, written by
-:func:`sim.axil_cosim.write_bus_config`)::
+:func:`octofuzz.sim.axil_cosim.write_bus_config`)::
 
     {"magic": [0, 1330010673], "scratch": 24, "unmapped": 4092,
      "ctrl": 12, "status": 16, "start": 1, "irq_en": 2, "busy": 1, "done": 2,

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
-"""cocotb bench for the START-to-DONE diagram (:mod:`sim.axil_wavedrom`): one inference on a
-fuzzy AXI4-Lite top, traced: IN_* written, ``CTRL = START | IRQ_EN``, STATUS polled until
-DONE. ``OCTOFUZZ_START_CONFIG`` (JSON): ``writes`` ([[offset, value], ...], the IN_* words),
-``ctrl``, ``status`` (offsets), ``start`` (the CTRL word), ``done`` (the STATUS bit)."""
+"""cocotb bench for the START-to-DONE diagram (:mod:`octofuzz.sim.axil_wavedrom`): one inference on
+a fuzzy AXI4-Lite top, traced: IN_* written, ``CTRL = START | IRQ_EN``, STATUS polled until DONE.
+``OCTOFUZZ_START_CONFIG`` (JSON): ``writes`` ([[offset, value], ...], the IN_* words), ``ctrl``,
+``status`` (offsets), ``start`` (the CTRL word), ``done`` (the STATUS bit)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import cocotb
 
-from sim.mmio_bridge import start_axil_master
+from octofuzz.sim.mmio_bridge import start_axil_master
 
 _CFG = json.loads(Path(os.environ["OCTOFUZZ_START_CONFIG"]).read_text())
 

@@ -2,7 +2,7 @@
 """cocotb bench for waveforms: a window of vectors through the stream wrapper of a fuzzy core
 at full rate (no idle cycles, no backpressure), built with Verilator ``--trace`` so the run
 leaves ``dump.vcd``; every output transfer is recorded with its simulation time, and nothing
-is asserted here (:mod:`sim.waves` compares with golden/ and writes the CSV).
+is asserted here (:mod:`octofuzz.sim.waves` compares with golden/ and writes the CSV).
 
 ``OCTOFUZZ_WAVES_CONFIG`` (JSON): ``inputs`` (packed input payloads, hex strings), ``out``
 (the JSON file written: ``{"beats": [[time_ns, payload hex], ...], "period_ns": 10}``),
@@ -19,7 +19,7 @@ import cocotb
 from cocotb.triggers import RisingEdge
 from cocotb.utils import get_sim_time
 
-from sim.streams import StreamTB
+from octofuzz.sim.streams import StreamTB
 
 _CFG = json.loads(Path(os.environ["OCTOFUZZ_WAVES_CONFIG"]).read_text())
 PERIOD_NS = 10

@@ -2,11 +2,11 @@
 """Waveforms of a fuzzy core's cosimulation: a VCD of the window around the first mismatch
 (with golden/'s values beside it in a CSV), or of a whole short run.
 
-The fast harness (:mod:`sim.harness`) does not trace. When it reports a mismatch, the window
-of vectors around the first one (``WINDOW`` before and after, in the run's order) is streamed
-again through the same emitted core in a Verilator build with ``--trace`` (:mod:`sim.tb_waves`,
-cocotb, full rate); the cores keep no state from one vector to the next, so the window shows
-the same mismatch. Written beside each other:
+The fast harness (:mod:`octofuzz.sim.harness`) does not trace. When it reports a mismatch, the
+window of vectors around the first one (``WINDOW`` before and after, in the run's order) is streamed
+again through the same emitted core in a Verilator build with ``--trace``
+(:mod:`octofuzz.sim.tb_waves`, cocotb, full rate); the cores keep no state from one vector to the
+next, so the window shows the same mismatch. Written beside each other:
 
 - ``<core>-<what>.vcd``: every signal of the core and its stream wrapper (``clk``, ``rst``,
   ``i__valid/ready/payload``, ``o__valid/ready/payload``, the pipeline);
@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.runner import run_cocotb
+from octofuzz.sim.runner import run_cocotb
 
 __all__ = ["WINDOW", "WaveCapture", "capture", "window_rows"]
 
@@ -53,9 +53,9 @@ def window_rows(count: int, index: int, window: int = WINDOW) -> tuple[int, int]
 
 def capture(dut, model, x_raw, *, start: int, out_dir, what: str) -> WaveCapture:
     """Stream ``x_raw`` (run indices ``start``...) through ``dut`` (a
-    :class:`sim.fuzzy_cosim.FuzzyDut`) with tracing; compare with ``model``; write the VCD and
-    the CSV into ``out_dir`` as ``<core>-<what>.*``."""
-    from sim.fuzzy_cosim import WRAPPER_NAME, expected_payload
+    :class:`octofuzz.sim.fuzzy_cosim.FuzzyDut`) with tracing; compare with ``model``; write the
+    VCD and the CSV into ``out_dir`` as ``<core>-<what>.*``."""
+    from octofuzz.sim.fuzzy_cosim import WRAPPER_NAME, expected_payload
 
     x_raw = np.asarray(x_raw, dtype=np.int64)
     out_dir = Path(out_dir)
@@ -80,7 +80,7 @@ def capture(dut, model, x_raw, *, start: int, out_dir, what: str) -> WaveCapture
         name=f"{dut.name}-waves",
         sources=dut.sources,
         toplevel=WRAPPER_NAME,
-        test_module="sim.tb_waves",
+        test_module="octofuzz.sim.tb_waves",
         extra_env={"OCTOFUZZ_WAVES_CONFIG": str(cfg.resolve()), "COCOTB_LOG_LEVEL": "WARNING"},
         waves=True,
     )

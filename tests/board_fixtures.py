@@ -17,8 +17,8 @@ GROUP = "board-files"
 
 @functools.cache
 def board_build():
-    """(build folder, :class:`hw.build.RtlBuild`, register maps by core name)."""
-    from hw.build import build_rtl
+    """(build folder, :class:`octofuzz.hw.build.RtlBuild`, register maps by core name)."""
+    from octofuzz.hw.build import build_rtl
 
     base = Path(tempfile.mkdtemp(prefix="octofuzz-board-"))
     spec, wavg = write_tiny(base / "in", arch="wavg")

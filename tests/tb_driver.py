@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """cocotb bench: :class:`octofuzz.driver.FuzzyDriver` on the AXI4-Lite top, through
-cocotbext-axi and the thread bridge of :mod:`sim.mmio_bridge`.
+cocotbext-axi and the thread bridge of :mod:`octofuzz.sim.mmio_bridge`.
 
 Told through ``OCTOFUZZ_DRIVER_CONFIG`` (JSON): ``spec``, ``fixed`` (as for ``octofuzz rtl``),
 ``inputs`` (rows of real values in input order), ``out`` (the JSON file this bench writes:
@@ -16,7 +16,7 @@ import cocotb
 from cocotb.task import bridge
 
 from octofuzz.driver import FuzzyDriver, register_map_for
-from sim.mmio_bridge import CocotbMmio, start_axil_master
+from octofuzz.sim.mmio_bridge import CocotbMmio, start_axil_master
 
 _CFG = json.loads(open(os.environ["OCTOFUZZ_DRIVER_CONFIG"]).read())
 

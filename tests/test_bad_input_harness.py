@@ -6,8 +6,8 @@ import argparse
 import pytest
 from bad_input import assert_refused, snapshot
 
-from golden.errors import UserError
 from octofuzz import cli
+from octofuzz.golden.errors import UserError
 
 
 def _parser_running(run):

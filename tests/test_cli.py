@@ -5,8 +5,8 @@ import argparse
 
 import pytest
 
-from golden.errors import SpecError
 from octofuzz import cli
+from octofuzz.golden.errors import SpecError
 
 
 def test_nested_commands_are_created_on_demand():

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from golden.errors import UserError
 from octofuzz import cli
+from octofuzz.golden.errors import UserError
 
 
 def _parser_running(run):
@@ -106,7 +106,7 @@ def test_failed_rtl_run_keeps_the_earlier_good_run(tmp_path, capsys):
 
 
 def test_interrupted_dataset_keeps_old_images_with_their_labels(tmp_path, monkeypatch, capsys):
-    from golden.vision import dataset
+    from octofuzz.vision import dataset
 
     out = tmp_path / "ds"
     assert cli.main(["dataset", "curb", "--count", "2", "--size", "160x90", "--out", str(out)]) == 0

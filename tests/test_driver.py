@@ -8,8 +8,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from golden.fixed import FixedModel, build_constants, load_fixed_config, quantize_inputs
-from golden.spec_loader import load_spec
 from octofuzz.driver import (
     DriverError,
     DriverTimeout,
@@ -17,6 +15,8 @@ from octofuzz.driver import (
     IdentityError,
     register_map_for,
 )
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config, quantize_inputs
+from octofuzz.golden.spec_loader import load_spec
 
 CONFIG = "paper-q8-wavg"
 

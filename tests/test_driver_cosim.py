@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from golden.fixed import FixedModel, build_constants, load_fixed_config, quantize_inputs
-from golden.spec_loader import load_spec
-from sim.axil_cosim import MAGIC, expected_id
-from sim.runner import run_cocotb
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config, quantize_inputs
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.axil_cosim import MAGIC, expected_id
+from octofuzz.sim.runner import run_cocotb
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "golden" / "configs" / "paper-q8-wavg.toml"
@@ -22,7 +22,7 @@ CONFIG = ROOT / "golden" / "configs" / "paper-q8-wavg.toml"
 
 @pytest.mark.xdist_group("cosim-axil-wavg")  # same RTL as test_cosim_axil: one Verilator build
 def test_driver_on_the_axil_top_equals_golden(tmp_path):
-    from hw.build import build_rtl
+    from octofuzz.hw.build import build_rtl
 
     spec = load_spec("paper")
     config = load_fixed_config(CONFIG, spec)

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from golden.fixed import FixedModel, build_constants, load_fixed_config, quantize_inputs
-from golden.spec_loader import load_spec
 from octofuzz.driver import register_map_for
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config, quantize_inputs
+from octofuzz.golden.spec_loader import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 PYNQ_PYTHON = ROOT / "build" / "pynq-venv" / "bin" / "python"

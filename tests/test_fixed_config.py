@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 import tomli_w
 
-from golden.errors import ConfigError
-from golden.fixed import build_constants, load_fixed_config
-from golden.qformat import QFormat
-from golden.spec_loader import load_spec
-from golden.spec_source import KIND_DIRS
+from octofuzz.golden.errors import ConfigError
+from octofuzz.golden.fixed import build_constants, load_fixed_config
+from octofuzz.golden.qformat import QFormat
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.golden.spec_source import KIND_DIRS
 
 SPEC = load_spec("paper")
 
@@ -108,7 +108,7 @@ def test_numerator_overflow_refused(tmp_path):
 
 def test_centroid_bounds_are_sound():
     # the worst cases the widths are checked against really bound the accumulators
-    from golden.fixed import model_for
+    from octofuzz.golden.fixed import model_for
 
     model = model_for(SPEC, "paper-q8")
     x = [[a, b] for a in range(-128, 128, 3) for b in range(-128, 128, 5)]

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""golden.harvester: equations 1-2 on hand-worked cases, geometry, budget, spec errors, CLI."""
+"""octofuzz.harvester.model: equations 1-2 on hand-worked cases, geometry, budget, spec errors,
+CLI."""
 
 import json
 import math
@@ -7,10 +8,10 @@ from dataclasses import replace
 
 import pytest
 
-from golden import harvester as h
-from golden.errors import SpecError, UserError
-from golden.spec_source import KIND_DIRS
 from octofuzz import cli
+from octofuzz.golden.errors import SpecError, UserError
+from octofuzz.golden.spec_source import KIND_DIRS
+from octofuzz.harvester import model as h
 
 PAPER_TOML = KIND_DIRS["harvester"] / "harvester-paper.toml"
 

@@ -3,9 +3,9 @@
 
 import pytest
 
-from golden.errors import SpecError
-from golden.hopfield_spec import load_hopfield_spec
-from golden.spec_source import builtin_names
+from octofuzz.golden.errors import SpecError
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.golden.spec_source import builtin_names
 
 
 def test_builtins_listed_and_loadable():

@@ -7,11 +7,11 @@ import numpy as np
 from axil_sim import edge, read, reset, simulate, write
 from hw_fixtures import constants_for, write_tiny
 
-from golden.fixed import FixedModel
-from hw.axil import AxiLiteFuzzy
-from hw.build import make_core
-from hw.plans import plan_for
-from hw.regmap import (
+from octofuzz.golden.fixed import FixedModel
+from octofuzz.hw.axil import AxiLiteFuzzy
+from octofuzz.hw.build import make_core
+from octofuzz.hw.plans import plan_for
+from octofuzz.hw.regmap import (
     MAGIC,
     config_id,
     fuzzy_register_map,

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""hw.fusesoc: the ``.core`` files of an ``octofuzz rtl`` build work with FuseSoC + edalize:
-the ``lint`` target runs Verilator (and fails on a planted lint error), ``--setup`` of
+"""octofuzz.hw.fusesoc: the ``.core`` files of an ``octofuzz rtl`` build work with FuseSoC +
+edalize: the ``lint`` target runs Verilator (and fails on a planted lint error), ``--setup`` of
 ``synth`` writes a Vivado project whose TCL hook builds the block design around this core,
 ``--setup`` of ``sim`` writes the Verilator build."""
 
@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from board_fixtures import GROUP, board_build, dry_run
 
-from hw.checks import verilator_env
+from octofuzz.hw.checks import verilator_env
 
 pytestmark = pytest.mark.xdist_group(GROUP)
 FUSESOC = Path(sys.executable).with_name("fusesoc")

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""hw.plans: the cores' schedules from the constants alone, without Amaranth.
+"""octofuzz.hw.plans: the cores' schedules from the constants alone, without Amaranth.
 
 The expected latencies and initiation intervals are the measured figures of
 docs/hardware.md (clocks counted in simulation); ``tests/test_hw_cores.py`` counts them
@@ -14,10 +14,10 @@ from pathlib import Path
 
 import pytest
 
-from golden.fixed import build_constants, load_fixed_config
-from golden.hopfield_spec import load_hopfield_spec
-from golden.spec_loader import load_spec
-from hw.plans import (
+from octofuzz.golden.fixed import build_constants, load_fixed_config
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.hw.plans import (
     CentroidPlan,
     HopfieldPlan,
     WavgPlan,
@@ -43,9 +43,9 @@ def test_plans_import_no_amaranth():
     """Pure Python: importing the plans (and computing one) loads no Amaranth module."""
     code = (
         "import sys\n"
-        "from golden.fixed import build_constants, load_fixed_config\n"
-        "from golden.spec_loader import load_spec\n"
-        "from hw.plans import plan_for\n"
+        "from octofuzz.golden.fixed import build_constants, load_fixed_config\n"
+        "from octofuzz.golden.spec_loader import load_spec\n"
+        "from octofuzz.hw.plans import plan_for\n"
         "spec = load_spec('paper')\n"
         "c = build_constants(spec, load_fixed_config('golden/configs/paper-q.toml', spec))\n"
         "print(plan_for(c).latency)\n"

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""hw.sideband_fifo.SidebandFIFO behaves clock for clock as amaranth.lib.fifo.SyncFIFO (the
+"""octofuzz.hw.sideband_fifo.SidebandFIFO behaves clock for clock as amaranth.lib.fifo.SyncFIFO (the
 library FIFO it replaces in the AXI4-Stream top), under random reads and writes."""
 
 import random
@@ -9,7 +9,7 @@ from amaranth.hdl import Module
 from amaranth.lib.fifo import SyncFIFO
 from amaranth.sim import Simulator
 
-from hw.sideband_fifo import SidebandFIFO
+from octofuzz.hw.sideband_fifo import SidebandFIFO
 
 
 @pytest.mark.parametrize(("width", "depth"), [(1, 1), (1, 4), (3, 5)])

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""hw.systemrdl: the ``.rdl`` compiles with systemrdl-compiler and says what the register map
-says (every address, width, access type, reset); the PeakRDL exporters run on it."""
+"""octofuzz.hw.systemrdl: the ``.rdl`` compiles with systemrdl-compiler and says what the register
+map says (every address, width, access type, reset); the PeakRDL exporters run on it."""
 
 from __future__ import annotations
 
@@ -12,13 +12,13 @@ from peakrdl_markdown import MarkdownExporter
 from systemrdl import RDLCompiler
 from systemrdl.rdltypes import AccessType, OnWriteType
 
-from golden.fixed import build_constants, load_fixed_config
-from golden.hopfield_spec import load_hopfield_spec
-from golden.spec_loader import load_spec
-from hw.hopfield import core_layouts
-from hw.hopfield_axil import hopfield_register_map
-from hw.regmap import fuzzy_register_map
-from hw.systemrdl import UDP_FRAC_BITS, UDP_SIGNED, render_systemrdl
+from octofuzz.golden.fixed import build_constants, load_fixed_config
+from octofuzz.golden.hopfield_spec import load_hopfield_spec
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.hw.hopfield import core_layouts
+from octofuzz.hw.hopfield_axil import hopfield_register_map
+from octofuzz.hw.regmap import fuzzy_register_map
+from octofuzz.hw.systemrdl import UDP_FRAC_BITS, UDP_SIGNED, render_systemrdl
 
 #: What each access type of docs/hardware.md means in SystemRDL (sw access, onwrite, hwset,
 #: singlepulse), written from the SystemRDL 2.0 standard, not read from hw/systemrdl.py.

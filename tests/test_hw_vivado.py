@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""hw.vivado: the Vivado scripts pass tclint, and a dry run in a real Tcl interpreter
+"""octofuzz.hw.vivado: the Vivado scripts pass tclint, and a dry run in a real Tcl interpreter
 (Python's tkinter.Tcl, every Vivado command a stub that records its call) shows that they name
 every emitted file, the right tops, and the address map of the register maps."""
 
@@ -28,6 +28,7 @@ PARTS = {
     "zybo-z7-20": "xc7z020clg400-1",
     "zedboard": "xc7z020clg484-1",
 }
+
 
 def _calls(calls, name):
     return [c for c in calls if c[0] == name]

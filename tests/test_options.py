@@ -7,8 +7,8 @@ import os
 
 import pytest
 
-from golden import memory
 from octofuzz import options
+from octofuzz.golden import memory
 
 
 def _parser(**kwargs):

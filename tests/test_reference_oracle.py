@@ -17,10 +17,10 @@ import numpy as np
 import pytest
 import skfuzzy as fuzz
 
-import golden.reference as reference
-from golden.reference import infer
-from golden.spec import FisSpec, FuzzySet, Rule, Variable
-from golden.spec_loader import load_spec
+import octofuzz.golden.reference as reference
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec import FisSpec, FuzzySet, Rule, Variable
+from octofuzz.golden.spec_loader import load_spec
 
 TOL = 1e-4  # of each output's range
 

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""golden.spec_source: built-in names or paths, the kind told by the folder."""
+"""octofuzz.golden.spec_source: built-in names or paths, the kind told by the folder."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from golden.errors import ConfigError, SpecError
-from golden.spec_source import builtin_kind, builtin_names, load_source, resolve_source
+from octofuzz.golden.errors import ConfigError, SpecError
+from octofuzz.golden.spec_source import builtin_kind, builtin_names, load_source, resolve_source
 
 GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 

@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from golden.errors import UserError
-from golden.reference import infer
-from golden.spec_loader import load_spec
-from golden.surface import control_surface
 from octofuzz.cli import main
+from octofuzz.explore.surface import control_surface
+from octofuzz.golden.errors import UserError
+from octofuzz.golden.reference import infer
+from octofuzz.golden.spec_loader import load_spec
 
 
 def test_surface_values_are_the_engines():

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""golden.tool_versions: the one tool-version record."""
+"""octofuzz.golden.tool_versions: the one tool-version record."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import platform
 
 import numpy as np
 
-from golden.tool_versions import NOT_INSTALLED, RTL_TOOLS, VECTOR_TOOLS, tool_versions
+from octofuzz.golden.tool_versions import NOT_INSTALLED, RTL_TOOLS, VECTOR_TOOLS, tool_versions
 
 
 def test_versions_in_the_order_asked_with_python_and_missing_ones():

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from golden.vectors import verify_vector_set
 from octofuzz.cli import main
+from octofuzz.golden.vectors import verify_vector_set
 
 ROOT = Path(__file__).resolve().parents[1]
 

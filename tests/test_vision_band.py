@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from golden.vision.band import Band, band_lighting
-from golden.vision.params import DEFAULT_PARAMS
+from octofuzz.vision.band import Band, band_lighting
+from octofuzz.vision.params import DEFAULT_PARAMS
 
 W, H = 640, 120
 CENTRE, HALF = 60.0, 10.0

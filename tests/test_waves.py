@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""sim.waves through ``octofuzz cosim``: a planted mismatch (``--plant-lsb``) leaves a VCD whose
-window contains the failing output transfer, and a CSV with golden/'s values beside the RTL's;
+"""octofuzz.sim.waves through ``octofuzz cosim``: a planted mismatch (``--plant-lsb``) leaves a VCD
+whose window contains the failing output transfer, and a CSV with golden/'s values beside the RTL's;
 ``--waves`` traces a whole short run."""
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ import pytest
 from hw_fixtures import constants_for, write_tiny
 
 from octofuzz import cli
-from sim.vcd_signals import read_vcd as vcd_values
-from sim.vcd_signals import value_at
+from octofuzz.sim.vcd_signals import read_vcd as vcd_values
+from octofuzz.sim.vcd_signals import value_at
 
 
 @pytest.mark.xdist_group("waves")

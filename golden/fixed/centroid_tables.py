@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from golden.fixed.rounding import shift_right_round
+from octofuzz.golden.fixed.rounding import shift_right_round
 
 __all__ = ["implication", "CentroidSums"]
 

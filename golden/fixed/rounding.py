@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from golden.qformat import ROUNDING_MODES
+from octofuzz.golden.qformat import ROUNDING_MODES
 
 __all__ = ["shift_right_round", "divide_round"]
 

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """Bit layout of one vector word: named fields packed LSB first.
 
-This is the one definition of each core's payload layout: :mod:`hw.payload` turns it
+This is the one definition of each core's payload layout: :mod:`octofuzz.hw.payload` turns it
 into the Amaranth ``StructLayout`` of the core's stream ports, and the cosimulation
 harnesses pack their byte records with :meth:`WordLayout.pack_records`.
 
@@ -9,7 +9,7 @@ A vector file holds two word streams per vector: the *input* word (what is sent 
 core) and the *expected* word (the core's output payload, flags included). Each is a
 :class:`WordLayout`: fields in order, the first at bit 0. Signed fields are stored in
 two's complement of their width. The field names are the core's port / payload names,
-so :mod:`hw.selftest` can connect a memory word to a core field by field:
+so :mod:`octofuzz.hw.selftest` can connect a memory word to a core field by field:
 
 - fuzzy controller: input ``<input>`` (raw word in the input Q format);
   expected ``<output>`` (raw, output Q format), ``<input>_saturated``, ``no_rule_fired``;
@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from golden.names import NO_RULE_FIRED, saturated_name
-from golden.qformat import QFormat
+from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
+from octofuzz.golden.qformat import QFormat
 
 __all__ = ["Field", "WordLayout", "fuzzy_layouts", "hopfield_layouts", "iterations_width"]
 
@@ -177,7 +177,8 @@ def _q_field(name: str, fmt: QFormat) -> Field:
 
 
 def fuzzy_layouts(constants) -> tuple[WordLayout, WordLayout]:
-    """(input, expected) layouts of a fuzzy core from :class:`golden.fixed.FixedConstants`."""
+    """(input, expected) layouts of a fuzzy core from
+    :class:`octofuzz.golden.fixed.FixedConstants`."""
     c = constants
     inputs = tuple(_q_field(n, f) for n, f in zip(c.input_names, c.input_formats, strict=True))
     outs = [_q_field(n, f) for n, f in zip(c.output_names, c.output_formats, strict=True)]

@@ -4,16 +4,16 @@
 The driver needs only ``mmio.read(offset) -> int`` and ``mmio.write(offset, value)`` (32-bit
 words at byte offsets from the core's base address): a ``pynq`` ``DefaultIP``
 (:mod:`octofuzz.driver.pynq_binding`), ``/dev/mem`` through ``mmap``, a cocotb bus master
-behind a thread bridge (:mod:`sim.mmio_bridge`), or a fake in a test. Everything it knows about
-the core comes from its :class:`hw.regmap.RegisterMap` (the description ``make rtl`` renders
-as RTL, ``octofuzz_regs.h`` and ``<core>.rdl``):
+behind a thread bridge (:mod:`octofuzz.sim.mmio_bridge`), or a fake in a test. Everything it knows
+about the core comes from its :class:`octofuzz.hw.regmap.RegisterMap` (the description
+``make rtl`` renders as RTL, ``octofuzz_regs.h`` and ``<core>.rdl``):
 
 - :meth:`FuzzyDriver.check_identity`: every constant register (MAGIC, ID, INFO, VERSION,
   SPEC_ID, CONFIG_ID, LATENCY, II) read back and compared with the map, so a bitstream made
   from another spec, config or octofuzz version is refused with :class:`IdentityError`;
 - :meth:`FuzzyDriver.infer` (``infer(dtheta=1.5, dphi=-0.25)``): real inputs converted with
   the input registers' Q formats (round half-up on the magnitude, saturated to the format:
-  ``golden.qformat.QFormat.raw_from_fraction``, exact), START, STATUS polled until DONE (a
+  ``octofuzz.golden.qformat.QFormat.raw_from_fraction``, exact), START, STATUS polled until DONE (a
   :class:`DriverTimeout` after ``timeout`` seconds), OUT_* read back and converted to real
   values with the output Q formats, FLAGS decoded; :meth:`FuzzyDriver.infer_raw` takes raw
   words, :meth:`FuzzyDriver.infer_batch` a sequence of rows.
@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Protocol
 
-from hw.regmap import Register, RegisterMap, c_name
+from octofuzz.hw.regmap import Register, RegisterMap, c_name
 
 __all__ = [
     "DriverError",
@@ -234,9 +234,9 @@ class FuzzyDriver:
 def register_map_for(spec, fixed) -> RegisterMap:
     """The register map ``octofuzz rtl --spec spec --fixed fixed`` builds (paths or built-in
     names), for a driver on a machine that has the spec and config but not the RTL."""
-    from golden.fixed import load_fixed_config
-    from golden.spec_loader import load_spec
-    from hw.ps_binding import fuzzy_core_register_map
+    from octofuzz.golden.fixed import load_fixed_config
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.hw.ps_binding import fuzzy_core_register_map
 
     spec = load_spec(spec)
     return fuzzy_core_register_map(spec, load_fixed_config(fixed, spec))
