@@ -19,6 +19,8 @@ from octofuzz.sim.runner import run_cocotb
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "golden" / "configs" / "paper-q8-wavg.toml"
 
+pytestmark = pytest.mark.sim
+
 
 @pytest.mark.xdist_group("cosim-axil-wavg")  # same RTL as test_cosim_axil: one Verilator build
 def test_driver_on_the_axil_top_equals_golden(tmp_path):

@@ -512,10 +512,14 @@ print(explore._setup_hash(load_spec("paper"), base, 5, None, None))
 
 
 def test_setup_hash_covers_the_golden_sources(tmp_path):
-    # a copy of golden/ imported by a fresh interpreter: its own sources are edited for real
-    shutil.copytree(
-        Path(ex.__file__).parent, tmp_path / "golden", ignore=shutil.ignore_patterns("__pycache__")
-    )
+    # a copy of the octofuzz package (golden/, explore/ and what they import) imported by a
+    # fresh interpreter from its cwd: its own sources are edited for real
+    rooms = Path(ex.__file__).resolve().parents[1]
+    package = tmp_path / "octofuzz"
+    package.mkdir()
+    shutil.copy(rooms / "octofuzz" / "__init__.py", package / "__init__.py")
+    for room in ("golden", "explore", "hw"):
+        shutil.copytree(rooms / room, package / room, ignore=shutil.ignore_patterns("__pycache__"))
 
     def setup_hash():
         argv = [sys.executable, "-c", _SETUP_HASH_OF_COPY, str(tmp_path)]
@@ -524,6 +528,6 @@ def test_setup_hash_covers_the_golden_sources(tmp_path):
     before = setup_hash().strip()
     # the copy's key is this tree's: only golden/'s file names and bytes count, not its place
     assert before == ex._setup_hash(SPEC, BASE, 5, None, None)
-    with (tmp_path / "golden" / "qformat.py").open("a") as fh:
+    with (package / "golden" / "qformat.py").open("a") as fh:
         fh.write("# one more byte of golden/ code\n")
     assert setup_hash().strip() not in (before, "")  # other code: measured again

@@ -15,15 +15,15 @@ from pathlib import Path
 import pytest
 from board_fixtures import GROUP, board_build, dry_run
 
-from octofuzz.hw.checks import verilator_env
+from octofuzz.hw.verilator_env import verilator_environ
 
-pytestmark = pytest.mark.xdist_group(GROUP)
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group(GROUP)]
 FUSESOC = Path(sys.executable).with_name("fusesoc")
 CORE = "octofuzz_tiny_wavg"
 
 
 def fusesoc(cores_root: Path, work: Path, *args: str) -> subprocess.CompletedProcess:
-    env = verilator_env()
+    env = verilator_environ()
     env = {**os.environ, **env, "PATH": f"{env['VERILATOR_ROOT']}/bin:{os.environ['PATH']}"}
     return subprocess.run(
         [str(FUSESOC), "--cores-root", str(cores_root), "run", "--build-root", str(work), *args],

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from board_fixtures import GROUP, board_build, dry_run
 
-pytestmark = pytest.mark.xdist_group(GROUP)
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group(GROUP)]
 ROOT = Path(__file__).resolve().parents[1]
 TCLINT = Path(sys.executable).with_name("tclint")
 

@@ -44,7 +44,8 @@ ALLOWED = {
     "flight": {"golden", "hw", "sim", "flight", "numpy", "scipy", "matplotlib", "cocotb"},
     "harvester": {"golden", "harvester", "numpy", "scipy", "matplotlib"},
     "explore": {"golden", "hw", "sim", "explore", "numpy", "scipy", "matplotlib", "tomli_w"},
-    "octofuzz": OURS | {"numpy"},
+    # pynq: octofuzz.driver.pynq_binding, imported only where pynq is installed (a board)
+    "octofuzz": OURS | {"numpy", "pynq"},
 }
 
 

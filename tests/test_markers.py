@@ -173,7 +173,7 @@ def test_an_unmarked_test_cannot_start_verilator():
 
 @pytest.mark.sim
 def test_a_marked_test_may():
-    from sim.verilator_env import verilator_environ
+    from octofuzz.hw.verilator_env import verilator_environ
 
     assert subprocess.Popen is not ToolGuardPopen
     out = subprocess.run(

@@ -142,7 +142,7 @@ def test_the_policy_covers_every_name_the_generators_make():
     from octofuzz.golden.spec_loader import load_spec
     from octofuzz.golden.vectors import VectorParams, generate
     from octofuzz.golden.vectors.writers import render_csv
-    from octofuzz.hw.fuzzy_common import stream_signature
+    from octofuzz.hw.payload import fuzzy_payload_layouts
     from octofuzz.hw.regmap import fuzzy_register_map
 
     spec = load_spec("paper")
@@ -158,14 +158,14 @@ def test_the_policy_covers_every_name_the_generators_make():
     vs = generate(VectorParams("fuzzy", "paper", "paper-q", "random", 4, 1))
     made |= set(render_csv(vs).decode().splitlines()[0].split(","))
     made |= {f.name for f in vs.input_layout.fields + vs.expected_layout.fields}
-    made |= {name[2:] for name in stream_signature(constants).members}  # s_ / m_ prefixes
+    made |= {name for layout in fuzzy_payload_layouts(constants) for name, _ in layout}
     rmap = fuzzy_register_map(
         constants, core="octofuzz_paper_q", spec_sha256="0", config_sha256="0", latency=1, ii=1
     )
     made |= {f.name for f in rmap.by_name("FLAGS").fields}
     made |= set(FuzzyFixedController.raw_columns(SimpleNamespace(spec=spec)))
     assert {m for m in made if m.lower() not in known} == set()
-    assert len(made) > 30  # the generators were really read
+    assert len(made) >= 30  # the generators were really read (30 names for the paper spec)
 
 
 def test_fis_names_are_cleaned_then_checked(tmp_path):

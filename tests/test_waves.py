@@ -16,6 +16,7 @@ from octofuzz.sim.vcd_signals import read_vcd as vcd_values
 from octofuzz.sim.vcd_signals import value_at
 
 
+@pytest.mark.sim
 @pytest.mark.xdist_group("waves")
 def test_planted_mismatch_leaves_a_vcd_with_the_failing_cycle(tmp_path, capsys):
     spec, config = write_tiny(tmp_path / "in", arch="wavg")
@@ -56,6 +57,7 @@ def test_planted_mismatch_leaves_a_vcd_with_the_failing_cycle(tmp_path, capsys):
     assert t < max(time for time, _v in sig["clk"])  # inside the traced window
 
 
+@pytest.mark.sim
 @pytest.mark.xdist_group("waves")
 def test_waves_option_traces_the_whole_short_run(tmp_path, capsys):
     spec, config = write_tiny(tmp_path / "in", arch="wavg")
