@@ -169,11 +169,12 @@ def build_rtl(
     from octofuzz.golden.atomic_write import write_text_atomic
     from octofuzz.golden.fixed import build_constants, load_fixed_config
     from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.golden.tool_versions import tool_versions
     from octofuzz.hw import checks
     from octofuzz.hw.axil import STREAM_TOP_WAIVERS, AxiLiteFuzzy, render_axil_top
     from octofuzz.hw.axil_regfile import BUS_WAIVERS
     from octofuzz.hw.axis import AxiStreamFuzzy, render_axis_top
-    from octofuzz.hw.emit import emit_sv, tool_versions, write_manifest
+    from octofuzz.hw.emit import emit_sv, write_manifest
     from octofuzz.hw.fusesoc import write_core_files
     from octofuzz.hw.regmap import fuzzy_register_map, render_c_header, render_markdown
     from octofuzz.hw.systemrdl import render_systemrdl
@@ -344,7 +345,7 @@ def build_rtl(
         out_dir,
         cores,
         write_text_atomic,
-        version=tool_versions()["octofuzz"],
+        version=tool_versions(["octofuzz"])["octofuzz"],
         block_design=board_files[0],
     )
 

@@ -99,6 +99,9 @@ class CocotbCase:
     message: str = ""
     sim_time_ns: float = 0.0
     real_time_s: float = 0.0
+    #: skipped by its own ``skip=`` condition (not passed, not failed: a bench shared by tops
+    #: that lack what the test needs, e.g. the self-test has no IN_* words)
+    skipped: bool = False
 
 
 @dataclass(frozen=True)
@@ -110,7 +113,11 @@ class CocotbResults:
 
     @property
     def failed(self) -> tuple[CocotbCase, ...]:
-        return tuple(c for c in self.cases if not c.passed)
+        return tuple(c for c in self.cases if not c.passed and not c.skipped)
+
+    @property
+    def skipped(self) -> tuple[CocotbCase, ...]:
+        return tuple(c for c in self.cases if c.skipped)
 
 
 def _file_digest(path: Path) -> str:
@@ -276,6 +283,7 @@ def parse_results(results_xml: Path) -> CocotbResults:
                 message=message.strip(),
                 sim_time_ns=float(props.get("sim_time_duration", 0) or 0),
                 real_time_s=float(case.get("time", 0) or 0),
+                skipped=bad is None and case.find("skipped") is not None,
             )
         )
     return CocotbResults(results_xml=Path(results_xml), cases=tuple(cases))
@@ -345,7 +353,7 @@ def run_cocotb(
         raise CocotbTestFailure(f"{toplevel}: simulation produced no {results_xml}{exit_note}")
     results = parse_results(results_xml)
     if check:
-        if not results.cases:
+        if len(results.skipped) == len(results.cases):
             raise CocotbTestFailure(f"{toplevel}: no cocotb test ran (module {test_module})")
         if results.failed:
             lines = [f"{len(results.failed)} of {len(results.cases)} cocotb tests failed:"]

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""cocotb bench for waveforms: a window of vectors through the stream wrapper of a fuzzy core
+"""cocotb bench for waveforms: a window of vectors through the stream ports of a fuzzy core
 at full rate (no idle cycles, no backpressure), built with Verilator ``--trace`` so the run
 leaves ``dump.vcd``; every output transfer is recorded with its simulation time, and nothing
 is asserted here (:mod:`octofuzz.sim.waves` compares with golden/ and writes the CSV).

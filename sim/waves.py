@@ -8,7 +8,7 @@ again through the same emitted core in a Verilator build with ``--trace``
 (:mod:`octofuzz.sim.tb_waves`, cocotb, full rate); the cores keep no state from one vector to the
 next, so the window shows the same mismatch. Written beside each other:
 
-- ``<core>-<what>.vcd``: every signal of the core and its stream wrapper (``clk``, ``rst``,
+- ``<core>-<what>.vcd``: every signal of the stream core (``clk``, ``rst``,
   ``i__valid/ready/payload``, ``o__valid/ready/payload``, the pipeline);
 - ``<core>-<what>.csv``: one row per vector: its index in the run, ``time_ns`` of its output
   transfer in the VCD (the falling edge before the rising edge that takes it), raw inputs,
@@ -55,14 +55,13 @@ def capture(dut, model, x_raw, *, start: int, out_dir, what: str) -> WaveCapture
     """Stream ``x_raw`` (run indices ``start``...) through ``dut`` (a
     :class:`octofuzz.sim.fuzzy_cosim.FuzzyDut`) with tracing; compare with ``model``; write the
     VCD and the CSV into ``out_dir`` as ``<core>-<what>.*``."""
-    from octofuzz.sim.fuzzy_cosim import WRAPPER_NAME, expected_payload
+    from octofuzz.sim.fuzzy_cosim import expected_payload
 
     x_raw = np.asarray(x_raw, dtype=np.int64)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     names = dut.constants.input_names
-    packed = dut.in_layout.pack({n: x_raw[:, i] for i, n in enumerate(names)})
-    inputs = [int.from_bytes(row.tobytes(), "little") for row in packed]
+    inputs = dut.in_layout.pack(x_raw)  # the core's i.payload words (golden/vectors/layout)
     work = out_dir / f".{dut.name}-{what}"
     work.mkdir(exist_ok=True)
     beats_file = work / "beats.json"
@@ -79,9 +78,13 @@ def capture(dut, model, x_raw, *, start: int, out_dir, what: str) -> WaveCapture
     results = run_cocotb(
         name=f"{dut.name}-waves",
         sources=dut.sources,
-        toplevel=WRAPPER_NAME,
+        toplevel=dut.name,
         test_module="octofuzz.sim.tb_waves",
-        extra_env={"OCTOFUZZ_WAVES_CONFIG": str(cfg.resolve()), "COCOTB_LOG_LEVEL": "WARNING"},
+        extra_env={
+            "OCTOFUZZ_WAVES_CONFIG": str(cfg.resolve()),
+            "COCOTB_LOG_LEVEL": "WARNING",
+            "GPI_LOG_LEVEL": "WARNING",  # the GPI's start-up lines stay off the user's terminal
+        },
         waves=True,
     )
     vcd = out_dir / f"{dut.name}-{what}.vcd"
@@ -89,15 +92,16 @@ def capture(dut, model, x_raw, *, start: int, out_dir, what: str) -> WaveCapture
     beats = json.loads(beats_file.read_text())["beats"]
     shutil.rmtree(work, ignore_errors=True)
 
-    expected = dut.out_layout.unpack(expected_payload(dut, model.infer_raw(x_raw)))
-    fields = [name for name, _w in dut.out_layout.fields]
+    expected = dut.out_layout.unpack_records(expected_payload(dut, model.infer_raw(x_raw)))
+    fields = list(dut.out_layout.names)
     actual = {n: [None] * len(x_raw) for n in fields}
     if beats:
-        words = np.array(
-            [list(int(w, 16).to_bytes(dut.out_layout.nbytes, "little")) for _t, w in beats],
-            dtype=np.uint8,
+        got = dut.out_layout.unpack_records(
+            np.array(
+                [list(int(w, 16).to_bytes(dut.out_layout.nbytes, "little")) for _t, w in beats],
+                dtype=np.uint8,
+            )
         )
-        got = dut.out_layout.unpack(words)
         for n in fields:
             for k in range(min(len(beats), len(x_raw))):
                 actual[n][k] = int(got[n][k])

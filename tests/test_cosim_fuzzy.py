@@ -230,7 +230,9 @@ def test_cli_cosim_reports_a_planted_bug_and_fails():
     assert out.returncode == 1, out.stdout + out.stderr
     assert "first 10 mismatches:" in out.stdout
     lines = out.stdout.split("first 10 mismatches:")[1].strip().splitlines()
-    assert len(lines) == 10 and all("expected" in ln and "actual" in ln for ln in lines)
+    listed = [ln for ln in lines if ln.lstrip().startswith("#")]
+    assert len(listed) == 10 and all("expected" in ln and "actual" in ln for ln in listed)
+    assert "waves" in out.stdout  # the window around the first one (octofuzz.sim.waves)
 
 
 @pytest.mark.parametrize(

@@ -75,7 +75,11 @@ def test_selftest_passes_and_reports_the_corrupted_index(tmp_path):
             "OCTOFUZZ_BUS_CONFIG": str(bus),
         },
     )
-    assert {c.name for c in results.cases} == {
+    # the self-test has no IN_* words: the input-latch test of the shared bus bench skips itself
+    assert [c.name for c in results.skipped] == [
+        "inputs_written_while_busy_wait_for_the_next_start"
+    ]
+    assert {c.name for c in results.cases if c.passed} == {
         "autostart_after_reset_reports_result",
         "start_register_reruns_the_replay",
         "corrupted_rom_word_reports_its_index",

@@ -79,3 +79,18 @@ def test_runtime_objects_are_cached_once_and_then_linked(tmp_path):
     (build / "verilated.o").write_bytes(b"newer")
     runner._save_runtime(build, cache)  # a cache other builds may link from stays
     assert (cache / "verilated.o").read_bytes() == b"verilated.o"
+
+
+def test_a_skipped_case_is_neither_passed_nor_failed(tmp_path):
+    xml = tmp_path / "results.xml"
+    xml.write_text(
+        '<testsuites><testsuite name="t">'
+        '<testcase name="ran" time="0.1"/>'
+        '<testcase name="not_here" time="0"><skipped/></testcase>'
+        '<testcase name="broke" time="0"><failure message="boom"/></testcase>'
+        "</testsuite></testsuites>"
+    )
+    results = runner.parse_results(xml)
+    assert [c.name for c in results.skipped] == ["not_here"]
+    assert [c.name for c in results.failed] == ["broke"]
+    assert [c.name for c in results.cases if c.passed] == ["ran"]
