@@ -27,6 +27,7 @@ __all__ = [
     "mean_of_maximum",
     "smallest_of_maximum",
     "largest_of_maximum",
+    "MATLAB_DEFUZZERS",
 ]
 
 
@@ -117,4 +118,51 @@ DEFUZZERS = {
     "mom": mean_of_maximum,
     "som": smallest_of_maximum,
     "lom": largest_of_maximum,
+}
+
+
+# ------------------------------------------------------------------- MATLAB's defuzz (evalfis)
+
+
+def matlab_centroid(grid: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """MATLAB's discrete centroid ``sum(x .* mu) / sum(mu)``."""
+    return (mu @ grid) / np.maximum(mu.sum(axis=1), np.finfo(np.float64).tiny)
+
+
+def matlab_bisector(grid: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """MATLAB's bisector: the first sample where the running sum of ``mu`` reaches half of
+    its total."""
+    cum = np.cumsum(mu, axis=1)
+    return grid[np.argmax(cum >= cum[:, -1:] / 2.0, axis=1)]
+
+
+def _abs_extreme(grid: np.ndarray, mu: np.ndarray, largest: bool) -> np.ndarray:
+    mask = _maximum_mask(mu)
+    mag = np.abs(grid)[None, :]
+    if largest:
+        key = np.where(mask, mag, -np.inf)
+        return grid[np.argmax(key, axis=1)]
+    key = np.where(mask, mag, np.inf)
+    return grid[np.argmin(key, axis=1)]
+
+
+def matlab_som(grid: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """MATLAB's ``som``: of the maximisers, the one smallest in absolute value (the first in
+    grid order on a tie, as MATLAB's ``min``)."""
+    return _abs_extreme(grid, mu, largest=False)
+
+
+def matlab_lom(grid: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """MATLAB's ``lom``: of the maximisers, the one largest in absolute value (the first in
+    grid order on a tie, as MATLAB's ``max``)."""
+    return _abs_extreme(grid, mu, largest=True)
+
+
+#: ``defuzz`` name -> MATLAB ``evalfis`` semantics on the sampled aggregate.
+MATLAB_DEFUZZERS = {
+    "centroid": matlab_centroid,
+    "bisector": matlab_bisector,
+    "mom": mean_of_maximum,
+    "som": matlab_som,
+    "lom": matlab_lom,
 }

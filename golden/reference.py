@@ -27,12 +27,12 @@ selects one; ``"auto"`` takes the fast one where it applies.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 
-from octofuzz.golden.defuzz import DEFUZZERS, centroid_weights, empty_rows
+from octofuzz.golden.defuzz import DEFUZZERS, MATLAB_DEFUZZERS, centroid_weights, empty_rows
 from octofuzz.golden.fast_centroid import OutputPlan, plan_output
 from octofuzz.golden.membership import grid_memberships, membership, output_grid
 from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
@@ -46,6 +46,8 @@ __all__ = [
     "aggregate_dense",
     "fast_path_applies",
     "evaluate_reference",
+    "MODES",
+    "MATLAB_POINTS",
 ]
 
 _DENSE_CHUNK_CELLS = 1 << 21  # rows * samples per dense chunk (16 MiB of float64)
@@ -95,12 +97,38 @@ def _fuzzify_t(spec: FisSpec, x_clipped: np.ndarray) -> list[np.ndarray]:
     """Per input, memberships float64 ``(n_sets, n)`` (row per set: contiguous for the rules)."""
     return [
         np.stack([membership(fs, x_clipped[:, i]) for fs in var.sets], axis=0)
+        if var.sets
+        else np.zeros((0, x_clipped.shape[0]))
         for i, var in enumerate(spec.inputs)
     ]
 
 
+def _probor(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a + b - a * b
+
+
+def _general_strengths_t(spec: FisSpec, mu_t: list[np.ndarray]) -> np.ndarray:
+    """Firing strengths with NOT (``1 - mu``), OR rules and weights, rule by rule."""
+    n = mu_t[0].shape[1]
+    conj = np.minimum if spec.and_method == "min" else np.multiply
+    disj = np.maximum if spec.or_method == "max" else _probor
+    out = np.empty((len(spec.rules), n))
+    for r, rule in enumerate(spec.rules):
+        combine = conj if rule.connective == "and" else disj
+        acc = None
+        for i, (s, neg) in enumerate(zip(rule.antecedents, rule.negated, strict=True)):
+            if s is None:
+                continue
+            term = 1.0 - mu_t[i][s] if neg else mu_t[i][s]
+            acc = term if acc is None else combine(acc, term)
+        out[r] = acc if rule.weight == 1.0 else acc * rule.weight
+    return out
+
+
 def _rule_strengths_t(spec: FisSpec, mu_t: list[np.ndarray]) -> np.ndarray:
     """Firing strengths float64 ``(n_rules, n)``."""
+    if not spec.plain_rules:
+        return _general_strengths_t(spec, mu_t)
     n = mu_t[0].shape[1]
     combine = np.minimum if spec.and_method == "min" else np.multiply
     strengths = None
@@ -146,8 +174,8 @@ def aggregate_dense(spec: FisSpec, strengths: np.ndarray, j: int) -> np.ndarray:
 
 def fast_path_applies(spec: FisSpec) -> bool:
     """True if :mod:`octofuzz.golden.fast_centroid` covers the spec (centroid, and min implication
-    or sum aggregation, and not too many overlapping output sets)."""
-    if spec.defuzz != "centroid":
+    or sum aggregation, and not too many overlapping output sets; Mamdani only)."""
+    if spec.is_sugeno or spec.defuzz != "centroid":
         return False
     if spec.implication == "prod" and spec.aggregation == "max":
         return False
@@ -203,15 +231,68 @@ def _check_batch(spec: FisSpec, x) -> np.ndarray:
     return x
 
 
-def infer(spec: FisSpec, x, *, method: str = "auto") -> InferenceResult:
+def _sugeno_output(spec: FisSpec, strengths_t: np.ndarray, x_clipped: np.ndarray, j: int):
+    """Output ``j`` of a Sugeno system: ``(value, empty)`` over the rows.
+
+    Each rule with a consequent on ``j`` gives a level ``z`` (its constant, or
+    ``a . x + c`` at the clipped inputs); ``wtaver`` = sum(w z) / sum(w), ``wtsum`` =
+    sum(w z); empty where sum(w) == 0.
+    """
+    var = spec.outputs[j]
+    n = strengths_t.shape[1]
+    num = np.zeros(n)
+    den = np.zeros(n)
+    for r, rule in enumerate(spec.rules):
+        s = rule.consequents[j]
+        if s is None:
+            continue
+        fs = var.sets[s]
+        if fs.shape == "constant":
+            z = fs.params[0]
+        else:
+            z = x_clipped @ np.asarray(fs.params[:-1]) + fs.params[-1]
+        w = strengths_t[r]
+        num += w * z
+        den += w
+    empty = ~(den > 0.0)
+    if spec.defuzz == "wtsum":
+        return num, empty
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return num / den, empty
+
+
+#: ``mode`` values of :func:`infer`.
+MODES = ("exact", "matlab")
+#: Output samples of MATLAB's ``evalfis`` (its default ``NumSamplePoints``).
+MATLAB_POINTS = 101
+
+
+def infer(spec: FisSpec, x, *, method: str = "auto", mode: str = "exact") -> InferenceResult:
     """Evaluate ``spec`` at the rows of ``x`` (float ``(n, n_inputs)``).
 
     ``method``: ``"auto"`` (fast where it applies), ``"fast"`` (error if it does not
     apply) or ``"dense"`` (always the naive sampled path).
+
+    ``mode="matlab"`` reproduces MATLAB's ``evalfis`` for a Mamdani system: the output
+    range sampled at :data:`MATLAB_POINTS` points (whatever ``resolution`` says), the
+    discrete centroid ``sum(x mu) / sum(mu)``, MATLAB's bisector, and ``som`` / ``lom``
+    as the maximiser smallest / largest in absolute value
+    (:data:`octofuzz.golden.defuzz.MATLAB_DEFUZZERS`); always the dense path. A Sugeno
+    system evaluates the same in both modes.
     """
     x = _check_batch(spec, x)
     if method not in ("auto", "fast", "dense"):
         raise ValueError(f"unknown method {method!r}")
+    if mode not in MODES:
+        raise ValueError(f"unknown mode {mode!r}")
+    matlab = mode == "matlab" and not spec.is_sugeno
+    if matlab:
+        if method == "fast":
+            raise ValueError("mode 'matlab' evaluates on the dense path only")
+        spec = replace(spec, resolution=MATLAB_POINTS)
+        method = "dense"
+    if spec.is_sugeno and method == "fast":
+        raise ValueError("the fast path does not cover Sugeno systems")
     use_fast = fast_path_applies(spec) if method == "auto" else method == "fast"
     if use_fast and not fast_path_applies(spec):
         raise ValueError(
@@ -225,20 +306,27 @@ def infer(spec: FisSpec, x, *, method: str = "auto") -> InferenceResult:
     n = x.shape[0]
     outputs = np.empty((n, len(spec.outputs)))
     empty = np.zeros((n, len(spec.outputs)), dtype=bool)
-    chunk = _FAST_CHUNK_ROWS if use_fast else max(1, _DENSE_CHUNK_CELLS // spec.resolution)
-    compiled = _compile(spec)
+    if spec.is_sugeno:
+        chunk = _FAST_CHUNK_ROWS
+        compiled = None
+    else:
+        chunk = _FAST_CHUNK_ROWS if use_fast else max(1, _DENSE_CHUNK_CELLS // spec.resolution)
+        compiled = _compile(spec)
+    defuzzers = MATLAB_DEFUZZERS if matlab else DEFUZZERS
     for start in range(0, n, chunk):
         stop = min(n, start + chunk)
         strengths_t = _rule_strengths_t(spec, _fuzzify_t(spec, clipped[start:stop]))
         for j, var in enumerate(spec.outputs):
-            if use_fast:
+            if spec.is_sugeno:
+                value, none = _sugeno_output(spec, strengths_t, clipped[start:stop], j)
+            elif use_fast:
                 area, moment, none = _fast_output(spec, compiled, strengths_t, j)
                 with np.errstate(divide="ignore", invalid="ignore"):
                     value = moment / area
             else:
                 agg = aggregate_dense(spec, strengths_t.T, j)
                 none = empty_rows(agg)
-                value = DEFUZZERS[spec.defuzz](compiled.grids[j], agg)
+                value = defuzzers[spec.defuzz](compiled.grids[j], agg)
             outputs[start:stop, j] = np.where(none, 0.5 * (var.lo + var.hi), value)
             empty[start:stop, j] = none
     return InferenceResult(
@@ -246,11 +334,13 @@ def infer(spec: FisSpec, x, *, method: str = "auto") -> InferenceResult:
     )
 
 
-def evaluate_reference(spec: FisSpec, x, *, method: str = "auto") -> dict[str, np.ndarray]:
+def evaluate_reference(
+    spec: FisSpec, x, *, method: str = "auto", mode: str = "exact"
+) -> dict[str, np.ndarray]:
     """CSV columns of the float reference at ``x``: output names (float64), then
     ``<input>_saturated`` and ``no_rule_fired`` (0/1 int64), like
     ``octofuzz.golden.fixed.evaluate_fixed`` without the ``_raw`` columns."""
-    result = infer(spec, x, method=method)
+    result = infer(spec, x, method=method, mode=mode)
     cols: dict[str, np.ndarray] = {}
     for j, name in enumerate(spec.output_names):
         cols[name] = result.outputs[:, j]

@@ -20,9 +20,14 @@ from octofuzz.golden.names import check_variable_names
 from octofuzz.golden.spec import (
     AGGREGATION_METHODS,
     AND_METHODS,
+    CONNECTIVES,
     DEFUZZ_METHODS,
     IMPLICATION_METHODS,
+    OR_METHODS,
     SHAPES,
+    SUGENO_DEFUZZ_METHODS,
+    SUGENO_SHAPES,
+    SYSTEM_TYPES,
     FisSpec,
     FuzzySet,
     Rule,
@@ -33,6 +38,9 @@ from octofuzz.golden.spec_source import load_source
 __all__ = [
     "DEFAULT_RESOLUTION",
     "DONT_CARE",
+    "NOT_PREFIX",
+    "WEIGHT_COLUMN",
+    "CONNECTIVE_COLUMN",
     "MAX_MAGNITUDE",
     "load_spec",
     "spec_from_mapping",
@@ -43,6 +51,12 @@ __all__ = [
 DEFAULT_RESOLUTION = 2101
 #: Rule cell meaning "don't care" (input) or "no consequent" (output).
 DONT_CARE = "-"
+#: Rule cell prefix for NOT on an antecedent (``"!NS"``: membership ``1 - mu_NS``).
+NOT_PREFIX = "!"
+#: Optional ``[rules].columns`` after the outputs (when no variable has that name): the
+#: rule's weight (a number in [0, 1], default 1) and its connective (``and`` | ``or``).
+WEIGHT_COLUMN = "weight"
+CONNECTIVE_COLUMN = "connective"
 _MAX_RESOLUTION = 1_000_000
 #: Largest magnitude of any number in a spec (ranges and set parameters, the variable's
 #: unit): squares and products of two stay far inside float64 (no overflow to inf).
@@ -132,10 +146,12 @@ def _identifier(ctx: _Ctx, field: str, value: Any) -> str:
     return name
 
 
-def _choice(ctx: _Ctx, field: str, value: Any, allowed: tuple[str, ...]) -> str:
+def _choice(
+    ctx: _Ctx, field: str, value: Any, allowed: tuple[str, ...], what: str = "method"
+) -> str:
     text = _string(ctx, field, value)
     if text not in allowed:
-        raise ctx.fail(field, f"unknown method {text!r} (allowed: {', '.join(allowed)})")
+        raise ctx.fail(field, f"unknown {what} {text!r} (allowed: {', '.join(allowed)})")
     return text
 
 
@@ -175,20 +191,66 @@ def _check_set_params(
             raise ctx.fail(field, f"gbell width a must be > 0, got {p[0]:g}")
         if p[1] <= 0:
             raise ctx.fail(field, f"gbell slope b must be > 0, got {p[1]:g}")
+    elif shape == "gauss2":
+        for k, what in ((1, "sigma1"), (3, "sigma2")):
+            if p[k] <= 0:
+                raise ctx.fail(field, f"gauss2 {what} must be > 0, got {p[k]:g}")
+            if p[k] < least:
+                raise ctx.fail(
+                    field,
+                    f"gauss2 {what} {p[k]:g} is below {MIN_RELATIVE_WIDTH:g} of the range width",
+                )
+    elif shape in ("s", "z"):
+        if not p[0] < p[1]:
+            raise ctx.fail(field, f"{shape} needs a < b, got {list(p)}")
+    elif shape in ("lins", "linz"):
+        if not p[0] <= p[1]:
+            raise ctx.fail(field, f"{shape} needs a <= b, got {list(p)}")
+    elif shape == "pi":
+        a, b, c, d = p
+        if not (a < b <= c < d):
+            raise ctx.fail(field, f"pi needs a < b <= c < d, got {list(p)}")
 
 
-def _fuzzy_set(ctx: _Ctx, field: str, name: str, value: Any, span: float | None = None) -> FuzzySet:
+def _fuzzy_set(
+    ctx: _Ctx,
+    field: str,
+    name: str,
+    value: Any,
+    span: float | None = None,
+    *,
+    sugeno_inputs: int | None = None,
+    label: str = "",
+) -> FuzzySet:
+    """One set; ``sugeno_inputs`` (the number of inputs) on a Sugeno output, whose sets are
+    ``constant`` / ``linear`` instead of :data:`SHAPES`."""
     if not isinstance(value, list) or not value:
         raise ctx.fail(field, f"expected [shape, params...], got {_type_name(value)} {value!r}")
     shape = _string(ctx, f"{field}[0]", value[0])
-    if shape not in SHAPES:
-        raise ctx.fail(f"{field}[0]", f"unknown shape {shape!r} (allowed: {', '.join(SHAPES)})")
-    count = SHAPES[shape]
+    if sugeno_inputs is None:
+        if shape not in SHAPES:
+            hint = (
+                " (constant and linear are Sugeno outputs: set [fis] type = 'sugeno')"
+                if shape in SUGENO_SHAPES
+                else ""
+            )
+            raise ctx.fail(
+                f"{field}[0]", f"unknown shape {shape!r} (allowed: {', '.join(SHAPES)}){hint}"
+            )
+        count = SHAPES[shape]
+    else:
+        if shape not in SUGENO_SHAPES:
+            raise ctx.fail(
+                f"{field}[0]",
+                f"a Sugeno output takes 'constant' or 'linear', got {shape!r}",
+            )
+        count = 1 if shape == "constant" else sugeno_inputs + 1
     if len(value) - 1 != count:
-        raise ctx.fail(field, f"{shape} takes {count} parameters, got {len(value) - 1}")
+        extra = " (one coefficient per input, then the constant)" if shape == "linear" else ""
+        raise ctx.fail(field, f"{shape} takes {count} parameters{extra}, got {len(value) - 1}")
     params = tuple(_number(ctx, f"{field}[{i}]", v) for i, v in enumerate(value[1:], start=1))
     _check_set_params(ctx, field, shape, params, span)
-    return FuzzySet(name=name, shape=shape, params=params)
+    return FuzzySet(name=name, shape=shape, params=params, label=label)
 
 
 def check_span(ctx: _Ctx, field: str, lo: float, hi: float) -> None:
@@ -201,11 +263,20 @@ def check_span(ctx: _Ctx, field: str, lo: float, hi: float) -> None:
         )
 
 
-def _variable(ctx: _Ctx, field: str, table: Any, is_output: bool) -> Variable:
+def _variable(
+    ctx: _Ctx, field: str, table: Any, is_output: bool, sugeno_inputs: int | None = None
+) -> Variable:
     if not isinstance(table, dict):
         raise ctx.fail(field, f"expected a table, got {_type_name(table)}")
-    _check_keys(ctx, field, table, ("name", "unit", "range", "sets"), ("name", "range", "sets"))
+    _check_keys(
+        ctx,
+        field,
+        table,
+        ("name", "label", "unit", "range", "sets", "labels"),
+        ("name", "range", "sets"),
+    )
     name = _identifier(ctx, f"{field}.name", table["name"])
+    label = _string(ctx, f"{field}.label", table.get("label", ""))
     unit = _string(ctx, f"{field}.unit", table.get("unit", ""))
     rng = table["range"]
     if not isinstance(rng, list) or len(rng) != 2:
@@ -222,57 +293,98 @@ def _variable(ctx: _Ctx, field: str, table: Any, is_output: bool) -> Variable:
             f"{field}.sets",
             f"expected a table SETNAME = [shape, params...], got {_type_name(sets_table)}",
         )
-    if not sets_table:
+    if not sets_table and is_output:
         raise ctx.fail(f"{field}.sets", "no fuzzy sets")
+    labels = table.get("labels", {})
+    if not isinstance(labels, dict):
+        raise ctx.fail(
+            f"{field}.labels", f'expected a table SETNAME = "label", got {_type_name(labels)}'
+        )
+    for set_name, text in labels.items():
+        if set_name not in sets_table:
+            raise ctx.fail(f"{field}.labels.{shown_key(set_name)}", "no set of that name")
+        _string(ctx, f"{field}.labels.{shown_key(set_name)}", text)
     sets = []
     for set_name, value in sets_table.items():
         sfield = f"{field}.sets.{set_name}"
         if set_name == DONT_CARE or not _NAME_RE.match(set_name):
             raise ctx.fail(sfield, f"{set_name!r} is not a valid set name")
-        fs = _fuzzy_set(ctx, sfield, set_name, value, hi - lo)
+        fs = _fuzzy_set(
+            ctx,
+            sfield,
+            set_name,
+            value,
+            hi - lo,
+            sugeno_inputs=sugeno_inputs if is_output else None,
+            label=labels.get(set_name, ""),
+        )
         if is_output and fs.shape == "singleton" and not lo <= fs.params[0] <= hi:
             raise ctx.fail(
                 sfield, f"singleton {fs.params[0]:g} lies outside range [{lo:g}, {hi:g}]"
             )
         sets.append(fs)
-    return Variable(name=name, unit=unit, lo=lo, hi=hi, sets=tuple(sets))
+    return Variable(name=name, unit=unit, lo=lo, hi=hi, sets=tuple(sets), label=label)
 
 
-def _variables(ctx: _Ctx, doc: dict, key: str) -> tuple[Variable, ...]:
+def _variables(
+    ctx: _Ctx, doc: dict, key: str, sugeno_inputs: int | None = None
+) -> tuple[Variable, ...]:
     if key not in doc:
         raise ctx.fail(key, "missing (need at least one [[" + key + "]] table)")
     items = doc[key]
     if not isinstance(items, list) or not items:
         raise ctx.fail(key, "expected a non-empty array of tables [[" + key + "]]")
-    return tuple(_variable(ctx, f"{key}[{i}]", t, key == "outputs") for i, t in enumerate(items))
+    return tuple(
+        _variable(ctx, f"{key}[{i}]", t, key == "outputs", sugeno_inputs)
+        for i, t in enumerate(items)
+    )
+
+
+def _weight(ctx: _Ctx, field: str, value: Any) -> float:
+    weight = _number(ctx, field, value)
+    if not 0.0 <= weight <= 1.0:
+        raise ctx.fail(field, f"rule weight must be in [0, 1], got {weight:g}")
+    return weight
 
 
 def _rules(ctx: _Ctx, table: Any, inputs, outputs) -> tuple[Rule, ...]:
     if not isinstance(table, dict):
         raise ctx.fail("rules", f"expected a table, got {_type_name(table)}")
-    _check_keys(ctx, "rules", table, ("columns", "rows"), ("columns", "rows"))
+    _check_keys(ctx, "rules", table, ("columns", "rows", "allow_duplicates"), ("columns", "rows"))
+    allow_duplicates = table.get("allow_duplicates", False)
+    if not isinstance(allow_duplicates, bool):
+        raise ctx.fail(
+            "rules.allow_duplicates",
+            f"expected true or false, got {_type_name(allow_duplicates)} {allow_duplicates!r}",
+        )
     columns = table["columns"]
     if not isinstance(columns, list):
         raise ctx.fail("rules.columns", f"expected an array of names, got {_type_name(columns)}")
     in_names = [v.name for v in inputs]
     out_names = [v.name for v in outputs]
     expected = in_names + out_names
+    meta = tuple(m for m in (WEIGHT_COLUMN, CONNECTIVE_COLUMN) if m not in expected)
     for j, col in enumerate(columns):
         _string(ctx, f"rules.columns[{j}]", col)
-        if col not in expected:
+        if col not in expected and col not in meta:
+            extra = f"; rule columns: {', '.join(meta)}" if meta else ""
             raise ctx.fail(
                 f"rules.columns[{j}]",
                 f"unknown variable {col!r} "
-                f"(inputs: {', '.join(in_names)}; outputs: {', '.join(out_names)})",
+                f"(inputs: {', '.join(in_names)}; outputs: {', '.join(out_names)}{extra})",
             )
         if col in columns[:j]:
             raise ctx.fail(f"rules.columns[{j}]", f"variable {col!r} appears twice")
     for name in expected:
         if name not in columns:
             raise ctx.fail("rules.columns", f"variable {name!r} has no column")
-    kinds = ["in" if c in in_names else "out" for c in columns]
+    kinds = ["meta" if c in meta else "in" if c in in_names else "out" for c in columns]
     if "in" in kinds[kinds.index("out") :]:
         raise ctx.fail("rules.columns", "input columns must come before output columns")
+    if "meta" in kinds and "out" in kinds[kinds.index("meta") :]:
+        raise ctx.fail(
+            "rules.columns", f"the {' / '.join(meta)} columns come after the output columns"
+        )
     rows = table["rows"]
     if not isinstance(rows, list) or not rows:
         raise ctx.fail("rules.rows", "expected a non-empty array of rows")
@@ -288,9 +400,32 @@ def _rules(ctx: _Ctx, table: Any, inputs, outputs) -> tuple[Rule, ...]:
                 field, f"has {len(row)} cells, expected {len(columns)} ({', '.join(columns)})"
             )
         index: dict[str, int | None] = {}
+        negated: dict[str, bool] = {}
+        weight, connective = 1.0, "and"
         for j, (col, cell) in enumerate(zip(columns, row, strict=True)):
+            if col == WEIGHT_COLUMN and col in meta:
+                weight = _weight(ctx, f"{field}[{j}]", cell)
+                continue
             cell = _string(ctx, f"{field}[{j}]", cell)
+            if col == CONNECTIVE_COLUMN and col in meta:
+                if cell not in CONNECTIVES:
+                    raise ctx.fail(
+                        f"{field}[{j}]",
+                        f"unknown connective {cell!r} (allowed: {', '.join(CONNECTIVES)})",
+                    )
+                connective = cell
+                continue
+            negated[col] = cell.startswith(NOT_PREFIX)
+            if negated[col]:
+                if col in out_names:
+                    raise ctx.fail(
+                        f"{field}[{j}]",
+                        f"NOT ({cell!r}) on a consequent is not supported (only on antecedents)",
+                    )
+                cell = cell[len(NOT_PREFIX) :]
             if cell == DONT_CARE:
+                if negated[col]:
+                    raise ctx.fail(f"{field}[{j}]", "NOT of '-' (don't care) means nothing")
                 index[col] = None
                 continue
             var = variables[col]
@@ -302,14 +437,28 @@ def _rules(ctx: _Ctx, table: Any, inputs, outputs) -> tuple[Rule, ...]:
             index[col] = var.set_index(cell)
         ante = tuple(index[n] for n in in_names)
         cons = tuple(index[n] for n in out_names)
+        neg = tuple(negated[n] for n in in_names)
         if all(a is None for a in ante):
             raise ctx.fail(field, "rule has no antecedent (every input cell is '-')")
         if all(c is None for c in cons):
             raise ctx.fail(field, "rule has no consequent (every output cell is '-')")
-        if ante in seen:
-            raise ctx.fail(field, f"duplicate rule: same antecedents as rules.rows[{seen[ante]}]")
-        seen[ante] = i
-        rules.append(Rule(antecedents=ante, consequents=cons))
+        key = (ante, neg, connective)
+        if key in seen and not allow_duplicates:
+            raise ctx.fail(
+                field,
+                f"duplicate rule: same antecedents as rules.rows[{seen[key]}] "
+                "(set [rules] allow_duplicates = true to keep both, as MATLAB does)",
+            )
+        seen.setdefault(key, i)
+        rules.append(
+            Rule(
+                antecedents=ante,
+                consequents=cons,
+                negated=neg,
+                weight=weight,
+                connective=connective,
+            )
+        )
     return tuple(rules)
 
 
@@ -324,24 +473,47 @@ def spec_from_mapping(
     fis = doc["fis"]
     if not isinstance(fis, dict):
         raise ctx.fail("fis", f"expected a table, got {_type_name(fis)}")
+    system_type = _choice(ctx, "fis.type", fis.get("type", "mamdani"), SYSTEM_TYPES, "type")
+    sugeno = system_type == "sugeno"
+    mamdani_only = ("implication", "aggregation", "resolution")
+    if sugeno:
+        for key in mamdani_only:
+            if key in fis:
+                raise ctx.fail(
+                    f"fis.{key}",
+                    "not used by a Sugeno system (its outputs are weighted averages or sums "
+                    "of the rules' constants / linear functions)",
+                )
     _check_keys(
         ctx,
         "fis",
         fis,
-        ("name", "and", "implication", "aggregation", "defuzz", "resolution"),
+        ("name", "type", "and", "or", "implication", "aggregation", "defuzz", "resolution"),
         ("name",),
     )
     name = _string(ctx, "fis.name", fis["name"])
     if not name.strip():
         raise ctx.fail("fis.name", "empty name")
     and_method = _choice(ctx, "fis.and", fis.get("and", "min"), AND_METHODS)
+    or_method = _choice(ctx, "fis.or", fis.get("or", "max"), OR_METHODS)
     implication = _choice(
-        ctx, "fis.implication", fis.get("implication", "min"), IMPLICATION_METHODS
+        ctx,
+        "fis.implication",
+        fis.get("implication", "prod" if sugeno else "min"),
+        IMPLICATION_METHODS,
     )
     aggregation = _choice(
-        ctx, "fis.aggregation", fis.get("aggregation", "max"), AGGREGATION_METHODS
+        ctx,
+        "fis.aggregation",
+        fis.get("aggregation", "sum" if sugeno else "max"),
+        AGGREGATION_METHODS,
     )
-    defuzz = _choice(ctx, "fis.defuzz", fis.get("defuzz", "centroid"), DEFUZZ_METHODS)
+    defuzz = _choice(
+        ctx,
+        "fis.defuzz",
+        fis.get("defuzz", "wtaver" if sugeno else "centroid"),
+        SUGENO_DEFUZZ_METHODS if sugeno else DEFUZZ_METHODS,
+    )
     resolution = fis.get("resolution", DEFAULT_RESOLUTION)
     if isinstance(resolution, bool) or not isinstance(resolution, int):
         raise ctx.fail(
@@ -350,7 +522,7 @@ def spec_from_mapping(
     if not 2 <= resolution <= _MAX_RESOLUTION:
         raise ctx.fail("fis.resolution", f"must be in [2, {_MAX_RESOLUTION}], got {resolution}")
     inputs = _variables(ctx, doc, "inputs")
-    outputs = _variables(ctx, doc, "outputs")
+    outputs = _variables(ctx, doc, "outputs", len(inputs) if sugeno else None)
     names: dict[str, str] = {}
     for key, variables in (("inputs", inputs), ("outputs", outputs)):
         for i, var in enumerate(variables):
@@ -378,6 +550,8 @@ def spec_from_mapping(
         rules=rules,
         source=source,
         source_sha256=source_sha256,
+        or_method=or_method,
+        system_type=system_type,
     )
     return spec
 

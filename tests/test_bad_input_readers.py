@@ -128,7 +128,7 @@ BAD_SPECS = [
     ),
     (
         "shape-unknown",
-        spec_edit('["triangle", -1, -1, 0]', '["sigmoid", -1, -1, 0]'),
+        spec_edit('["triangle", -1, -1, 0]', '["wobble", -1, -1, 0]'),
         "inputs[0].sets.N[0]",
     ),
     (
@@ -182,7 +182,8 @@ BAD_SPECS = [
     ("name-number", spec_edit('name = "a"', "name = 7"), "inputs[0].name"),
     ("unit-number", spec_edit('unit = "deg"', "unit = 3"), "inputs[0].unit"),
     ("unknown-top-key", SPEC + "\n[extra]\nx = 1\n", "extra"),
-    ("unknown-fis-key", spec_edit("resolution = 101", 'resolution = 101\nor = "max"'), "fis.or"),
+    ("unknown-fis-key", spec_edit("resolution = 101", 'resolution = 101\nxor = "max"'), "fis.xor"),
+    ("fis-or-unknown", spec_edit("resolution = 101", 'resolution = 101\nor = "min"'), "fis.or"),
     ("unknown-input-key", spec_edit('unit = "deg"', 'unit = "deg"\nscale = 2'), "inputs[0].scale"),
     ("fis-name-missing", spec_edit('name = "small"\n', ""), "fis.name"),
     ("fis-and-unknown", spec_edit("resolution = 101", 'resolution = 101\nand = "max"'), "fis.and"),
@@ -270,15 +271,15 @@ BAD_FIS = [
     ("mf-gauss-sigma-tiny", fis_edit("[0.5 -1]", "[1e-300 -1]"), fis_line("[0.5 -1]")),
     (
         "mf-type-unknown",
-        fis_edit("'trimf',[-1 -1 0]", "'sigmf',[-1 -1 0]"),
+        fis_edit("'trimf',[-1 -1 0]", "'mymf',[-1 -1 0]"),
         fis_line("'trimf',[-1 -1 0]"),
     ),
     ("mf-params-text", fis_edit("[-1 -1 0]", "[-1 x 0]"), fis_line("[-1 -1 0]")),
-    ("rule-weight", fis_edit("1 1, 1 (1) : 1", "1 1, 1 (0.5) : 1"), fis_line("1 1, 1 (1) : 1")),
-    ("rule-not", fis_edit("1 1, 1 (1) : 1", "-1 1, 1 (1) : 1"), fis_line("1 1, 1 (1) : 1")),
+    ("rule-weight", fis_edit("1 1, 1 (1) : 1", "1 1, 1 (1.5) : 1"), fis_line("1 1, 1 (1) : 1")),
+    ("rule-not-output", fis_edit("1 1, 1 (1) : 1", "1 1, -1 (1) : 1"), fis_line("1 1, 1 (1) : 1")),
     (
-        "rule-or-two-antecedents",
-        fis_edit("1 1, 1 (1) : 1", "1 1, 1 (1) : 2"),
+        "rule-connective-3",
+        fis_edit("1 1, 1 (1) : 1", "1 1, 1 (1) : 3"),
         fis_line("1 1, 1 (1) : 1"),
     ),
     (
@@ -292,12 +293,12 @@ BAD_FIS = [
         fis_line("1 1, 1 (1) : 1"),
     ),
     ("rule-garbage", fis_edit("1 1, 1 (1) : 1", "one one"), fis_line("1 1, 1 (1) : 1")),
-    ("type-sugeno", fis_edit("Type='mamdani'", "Type='sugeno'"), fis_line("Type='mamdani'")),
+    ("type-unknown", fis_edit("Type='mamdani'", "Type='type2'"), fis_line("Type='mamdani'")),
     ("and-unknown", fis_edit("AndMethod='min'", "AndMethod='max'"), fis_line("AndMethod='min'")),
     ("section-twice", FIS + "[Rules]\n", f"line {len(FIS.splitlines()) + 1}"),
     ("no-system", FIS.replace("[System]", "[Sys]"), "line 1"),
-    ("output-name-ready", fis_edit("Name='y'", "Name='ready'"), "outputs[0].name"),
-    ("input-names-case", fis_edit("Name='b'", "Name='A'"), "inputs[1].name"),
+    ("output-name-ready", fis_edit("Name='y'", "Name='ready'"), fis_line("Name='y'")),
+    ("input-names-case", fis_edit("Name='b'", "Name='A'"), fis_line("Name='b'")),
 ]
 
 

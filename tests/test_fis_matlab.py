@@ -94,25 +94,38 @@ ORIGINAL_RULE = "1 0, 1 (1) : 2"
 @pytest.mark.parametrize(
     ("old", "new", "message"),
     [
-        (
-            ORIGINAL_RULE,
-            "1 1, 1 (1) : 2",
-            "line 38: OR rule (connective 2) with several antecedents: not supported by the spec",
-        ),
-        (ORIGINAL_RULE, "1 0, 1 (0.5) : 1", "line 38: rule weight 0.5 is not supported (only 1)"),
-        (ORIGINAL_RULE, "-1 0, 1 (1) : 1", "line 38: rule uses NOT (negative set index)"),
+        (ORIGINAL_RULE, "1 0, 1 (1.5) : 1", "line 38: rule weight 1.5 is outside [0, 1]"),
+        (ORIGINAL_RULE, "1 0, -1 (1) : 1", "line 38: rule uses NOT on a consequent"),
+        (ORIGINAL_RULE, "1 0, 1 (1) : 3", "line 38: rule connective 3 (expected 1 = AND or 2"),
+        (ORIGINAL_RULE, "0 0, 1 (1) : 1", "line 38: rule has no antecedent"),
         (ORIGINAL_RULE, "4 0, 1 (1) : 1", "line 38: rule: input 1 has no set 4 (it has 3)"),
+        (ORIGINAL_RULE, "-4 0, 1 (1) : 1", "line 38: rule: input 1 has no set 4 (it has 3)"),
         (
             ORIGINAL_RULE,
             "1 0 1, 1 (1) : 1",
             "line 38: rule has 3 antecedents and 1 consequents, expected 2 and 1",
         ),
-        ("Type='mamdani'", "Type='sugeno'", "line 3: Type='sugeno': only Mamdani systems"),
+        ("Type='mamdani'", "Type='type2'", "line 3: Type='type2': only Mamdani and Sugeno"),
+        (
+            "Type='mamdani'",
+            "Type='sugeno'",
+            "line 12: DefuzzMethod='centroid' is not supported (supported: wtaver, wtsum)",
+        ),
         ("AggMethod='max'", "AggMethod='probor'", "line 11: AggMethod='probor' is not supported"),
         (
+            "DefuzzMethod='centroid'",
+            "DefuzzMethod='mydefuzz'",
+            "line 12: DefuzzMethod='mydefuzz' is not supported (a user-defined function?)",
+        ),
+        (
             "MF2='good':'gaussmf',[1.5 5]",
-            "MF2='good':'sigmf',[1.5 5]",
-            "line 19: MF2: membership type 'sigmf' is not supported",
+            "MF2='good':'mymf',[1.5 5]",
+            "line 19: MF2: membership type 'mymf' is not a MATLAB built-in (a user-defined",
+        ),
+        (
+            "MF2='good':'gaussmf',[1.5 5]",
+            "MF2='good':'gaussmf',[1.5 5 7]",
+            "line 19: MF2: gaussmf takes 2 parameters, got 3",
         ),
         (
             "MF1='cheap':'trimf',[0 5 10]",

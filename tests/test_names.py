@@ -193,7 +193,8 @@ def test_fis_names_are_cleaned_then_checked(tmp_path):
     )
     path = tmp_path / "t.fis"
     path.write_text(fis)
-    with pytest.raises(SpecError, match=r"outputs\[0\]\.name: 'ready' clashes"):
+    with pytest.raises(SpecError, match=r"t\.fis: line 11: 'ready' clashes"):
         load_spec(path)
     path.write_text(fis.replace("'ready'", "'speed'"))
-    assert load_spec(path).input_names == ("tr_s_bon",)
+    spec = load_spec(path)
+    assert spec.input_names == ("tres_bon",) and spec.inputs[0].label == "très bon"

@@ -250,6 +250,7 @@ def parse_fixed_config(
 
     if spec.and_method not in ("min", "prod"):
         raise ctx.fail("fixed.architecture", f"spec and = {spec.and_method!r} is not supported")
+    _refuse_float_only(ctx, spec)
     samples = lanes = 0
     if arch == "centroid":
         if "centroid" not in doc:
@@ -307,6 +308,41 @@ def parse_fixed_config(
         source=label,
         source_sha256=sha256,
     )
+
+
+def _refuse_float_only(ctx, spec: FisSpec) -> None:
+    """Refuse, naming the exact feature, what only the float reference evaluates so far:
+    Sugeno systems, NOT, rule weights and OR rules over several antecedents."""
+    if spec.is_sugeno:
+        raise ctx.fail(
+            "fixed.architecture",
+            f"spec {spec.name!r} is a Sugeno system (type = 'sugeno', defuzz = "
+            f"{spec.defuzz!r}): no fixed-point model or RTL yet, float reference only",
+        )
+    for var in spec.inputs:
+        if not var.sets:
+            raise ctx.fail(
+                "fixed.architecture",
+                f"spec input {var.name!r} has no fuzzy sets: the fixed-point model needs "
+                "at least one per input (float reference only)",
+            )
+    for r, rule in enumerate(spec.rules):
+        if rule.is_plain:
+            continue
+        where = f"spec rule {r + 1} (rules.rows[{r}])"
+        negated = [spec.inputs[i].name for i, neg in enumerate(rule.negated) if neg]
+        if negated:
+            what = f"NOT on input {negated[0]!r}"
+        elif rule.weight != 1.0:
+            what = f"weight {rule.weight:g}"
+        else:
+            used = sum(a is not None for a in rule.antecedents)
+            what = f"an OR ({spec.or_method}) of {used} antecedents"
+        raise ctx.fail(
+            "fixed.architecture",
+            f"{where} has {what}: the fixed-point model and RTL build AND rules of weight 1 "
+            "without NOT only (float reference only)",
+        )
 
 
 def load_fixed_config(path_or_name: str | Path | FixedConfig, spec: FisSpec) -> FixedConfig:
