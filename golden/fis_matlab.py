@@ -108,18 +108,22 @@ class _Lines:
 
 def _ascii_word(ch: str) -> str:
     """A non-ASCII letter as ASCII: its decomposition without accents (``é`` -> ``e``), else
-    the last word of its Unicode name (``Δ`` -> ``Delta``, ``ε`` -> ``epsilon``); ``_`` for
-    anything else."""
+    its letter's name in Unicode (``Δ`` -> ``Delta``, ``ε`` -> ``epsilon``, ``ł`` -> ``l``);
+    ``_`` for anything else."""
     base = "".join(c for c in unicodedata.normalize("NFKD", ch) if not unicodedata.combining(c))
     if base and base.isascii():
         return base
-    if ch.isalpha():
+    if base and base[0].isalpha():
         try:
-            word = unicodedata.name(ch).split()[-1]
+            words = unicodedata.name(base[0]).split()
         except ValueError:
             return "_"
+        # LATIN SMALL LETTER L WITH STROKE -> L, LATIN SMALL LETTER DOTLESS I -> I,
+        # GREEK CAPITAL LETTER DELTA -> DELTA
+        after = words[words.index("LETTER") + 1 :] if "LETTER" in words[:-1] else words[-1:]
+        word = next((w for w in after if len(w) == 1), after[0])
         if word.isascii() and word.isalpha():
-            return word.capitalize() if ch.isupper() else word.lower()
+            return word.capitalize() if base[0].isupper() else word.lower()
     return "_"
 
 
@@ -285,7 +289,9 @@ def _mf(ctx: _Lines, n: int, index: int, value: str, kind: str, sugeno: bool, n_
         # input; an output is sampled, where the spec's singleton snaps to the grid instead)
         shape, params = "singleton", params[:1]
     original = match["name"].strip()
-    name = fis_identifier(original) if original else f"mf{index}"
+    name = fis_identifier(original)
+    if not any(c.isalnum() for c in name):
+        name = f"mf{index}"
     return name, (original if original != name else ""), [shape, *params]
 
 
@@ -348,6 +354,8 @@ def _variable(ctx: _Lines, section: str, line_no: int, entries, sugeno: bool, n_
     name_line, raw_name = keys["name"]
     original = _unquote(ctx, name_line, raw_name).strip()
     name = fis_identifier(original)
+    if not any(c.isalnum() for c in name):
+        name = section.lower()  # nothing to keep (e.g. CJK): input1, output2...
     var = {"name": name, "unit": "", "range": bounds, "sets": sets}
     if original != name:
         var["label"] = original

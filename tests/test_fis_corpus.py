@@ -202,7 +202,7 @@ def evalfis(fis: dict, x: np.ndarray) -> np.ndarray:
     n_in = len(fis["inputs"])
     out = np.zeros((len(fis["outputs"]),))
     strengths = []
-    for ante, cons, weight, conn in fis["rules"]:
+    for ante, _cons, weight, conn in fis["rules"]:
         terms = []
         for i, k in enumerate(ante):
             if k == 0:

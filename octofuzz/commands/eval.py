@@ -51,6 +51,12 @@ def register(tree) -> None:
         default="auto",
         help="float reference path: auto (default), fast (prefix sums) or dense (naive sampling)",
     )
+    p.add_argument(
+        "--matlab",
+        action="store_true",
+        help="MATLAB evalfis semantics: 101 output points, discrete centroid, MATLAB's "
+        "bisector and som/lom (float reference, dense path)",
+    )
     p.set_defaults(func=run)
 
 
@@ -80,14 +86,27 @@ def parse_at(spec, pairs):
 
 
 def _evaluate(spec, args, x):
+    if args.matlab:
+        if args.fixed is not None:
+            raise UserError("--matlab: evaluates the float reference, not with --fixed")
+        if args.method == "fast":
+            raise UserError("--method fast: --matlab evaluates on the dense path only")
+        from octofuzz.golden.reference import evaluate_reference
+
+        return evaluate_reference(spec, x, method="auto", mode="matlab")
     if args.fixed is None:
         from octofuzz.golden.reference import evaluate_reference, fast_path_applies
 
         if args.method == "fast" and not fast_path_applies(spec):
+            what = (
+                "a Sugeno system"
+                if spec.is_sugeno
+                else f"{spec.defuzz}, {spec.implication} implication, {spec.aggregation} "
+                "aggregation"
+            )
             raise UserError(
                 f"--method fast: the fast path does not cover spec {spec.name!r} "
-                f"({spec.defuzz}, {spec.implication} implication, {spec.aggregation} "
-                "aggregation); use --method auto or dense"
+                f"({what}); use --method auto or dense"
             )
         return evaluate_reference(spec, x, method=args.method)
     if args.method != "auto":

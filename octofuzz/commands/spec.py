@@ -32,14 +32,29 @@ def run_check(args) -> int:
     from octofuzz.golden.spec_loader import load_spec
 
     spec = load_spec(args.spec)
+    if spec.is_sugeno:
+        methods = f"type=sugeno and={spec.and_method} or={spec.or_method} defuzz={spec.defuzz}"
+    else:
+        methods = (
+            f"and={spec.and_method} or={spec.or_method} implication={spec.implication} "
+            f"aggregation={spec.aggregation} defuzz={spec.defuzz} resolution={spec.resolution}"
+        )
     print(
         f"{spec.source}: {spec.name}: {len(spec.inputs)} inputs, {len(spec.outputs)} outputs, "
-        f"{len(spec.rules)} rules; and={spec.and_method} implication={spec.implication} "
-        f"aggregation={spec.aggregation} defuzz={spec.defuzz} resolution={spec.resolution}"
+        f"{len(spec.rules)} rules; {methods}"
     )
     for kind, variables in (("input", spec.inputs), ("output", spec.outputs)):
         for v in variables:
-            print(f"  {kind} {v.name} [{v.lo:g}, {v.hi:g}] {v.unit}: {', '.join(v.set_names)}")
+            label = f" ({v.label!r})" if v.label else ""
+            print(
+                f"  {kind} {v.name}{label} [{v.lo:g}, {v.hi:g}] {v.unit}: "
+                f"{', '.join(v.set_names) or '(no sets)'}"
+            )
+    n_or = sum(r.connective == "or" for r in spec.rules)
+    n_not = sum(any(r.negated) for r in spec.rules)
+    n_w = sum(r.weight != 1.0 for r in spec.rules)
+    if n_or or n_not or n_w:
+        print(f"  rules: {n_or} OR, {n_not} with NOT, {n_w} weighted (not 1)")
     print(f"sha256 {spec.source_sha256}")
     return 0
 
