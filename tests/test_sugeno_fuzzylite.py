@@ -170,3 +170,69 @@ def test_sugeno_or_not_weights_equal_pyfuzzylite(tmp_path):
         worst = max(worst, float(err.max(initial=0.0)))
     print(f"worst {worst:.3g} of range over {sum(len(x) for x in xs)} rows")
     assert worst <= 1e-6, worst
+
+
+# The hand-written fixture (tests/data/sugeno/tsk2.fis, from MATLAB's documented format)
+# as pyfuzzylite's FLL, written by hand from the same description (pyfuzzylite 8 reads no
+# .fis): gaussmf [sigma mean] -> Gaussian mean sigma, gbellmf [a b c] -> Bell c a b.
+TSK2_FLL = """\
+Engine: tsk2
+InputVariable: error
+  enabled: true
+  range: -1 1
+  lock-range: false
+  term: neg Gaussian -1 0.5
+  term: pos Gaussian 1 0.5
+InputVariable: rate
+  enabled: true
+  range: -2 2
+  lock-range: false
+  term: slow Trapezoid -3 -2 0 1
+  term: fast Bell 2 1 2
+OutputVariable: u
+  enabled: true
+  range: -10 10
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: brake Constant -5
+  term: hold Linear 2 -1 0.5
+  term: push Linear 4 1 -1
+RuleBlock: rules
+  enabled: true
+  conjunction: AlgebraicProduct
+  disjunction: AlgebraicSum
+  implication: none
+  activation: General
+  rule: if error is neg and rate is slow then u is brake with 1
+  rule: if error is neg and rate is not fast then u is hold with 0.7
+  rule: if error is pos or rate is fast then u is push with 1
+  rule: if error is pos then u is hold with 0.4
+"""
+
+
+def test_handwritten_sugeno_fis_converts_and_equals_pyfuzzylite(tmp_path):
+    from octofuzz.cli import main
+    from octofuzz.golden.spec_loader import load_spec
+
+    fis = ROOT / "tests" / "data" / "sugeno" / "tsk2.fis"
+    toml = tmp_path / "tsk2.toml"
+    assert main(["spec", "convert", str(fis), "--out", str(toml)]) == 0
+    spec, converted = load_spec(fis), load_spec(toml)
+    assert converted.rules == spec.rules and converted.outputs == spec.outputs
+    g = np.linspace(0, 1, 41)
+    x = np.stack(np.meshgrid(-1 + 2 * g, -2 + 4 * g), axis=-1).reshape(-1, 2)
+    job = tmp_path / "job.json"
+    job.write_text(json.dumps({"fll": [TSK2_FLL], "x": [x.tolist()]}))
+    runner = tmp_path / "runner.py"
+    runner.write_text(RUNNER)
+    result = tmp_path / "out.json"
+    subprocess.run([str(PYTHON), str(runner), str(job), str(result)], check=True, timeout=600)
+    theirs = np.asarray(json.loads(result.read_text())[0], dtype=float)
+    for s in (spec, converted):
+        ours = infer(s, x)
+        assert not ours.no_rule_fired.any()
+        worst = float(np.max(np.abs(ours.outputs[:, 0] - theirs)) / 20.0)
+        assert worst <= 1e-6, worst
