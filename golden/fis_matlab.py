@@ -602,11 +602,11 @@ def _mf_params(fs: FuzzySet) -> tuple[float, ...]:
     return p
 
 
-def _fis_name(name: str, label: str) -> str:
+def _fis_name(name: str, label: str, index: int = 0) -> str:
     """The name to write: the original label when it survives quoting and reads back as
-    the same identifier."""
+    the same identifier (``index``: an MF's number, for the ``name_k`` of equal names)."""
     if label and "'" not in label and "%" not in label and "#" not in label:
-        if fis_identifier(label) == name:
+        if name in (fis_identifier(label), f"{fis_identifier(label)}_{index}"):
             return label
     return name
 
@@ -628,7 +628,7 @@ def _fis_variable(kind: str, index: int, var: Variable) -> list[str]:
             mf = _SHAPE_TO_MF[fs.shape]
         else:
             raise SpecError(f"{var.name}.{fs.name}: {fs.shape} sets have no MATLAB .fis equivalent")
-        lines.append(f"MF{k}='{_fis_name(fs.name, fs.label)}':'{mf}',{_vector(params)}")
+        lines.append(f"MF{k}='{_fis_name(fs.name, fs.label, k)}':'{mf}',{_vector(params)}")
     return [*lines, ""]
 
 

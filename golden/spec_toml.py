@@ -130,7 +130,7 @@ def dumps_spec(spec: FisSpec, *, comment: str = "") -> str:
                 "",
                 f"[{kind}.sets]",
             ]
-            width = max(len(s.name) for s in var.sets)
+            width = max((len(s.name) for s in var.sets), default=0)
             for s in var.sets:
                 params = ", ".join([_str(s.shape), *(_num(p) for p in s.params)])
                 out.append(f"{s.name.ljust(width)} = [{params}]")

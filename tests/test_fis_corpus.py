@@ -299,3 +299,22 @@ def test_loads_and_matches_matlab_semantics(name):
     width = np.array([max(v["range"][1] - v["range"][0], 1.0) for v in fis["outputs"]], dtype=float)
     err = np.abs(got - want) / width
     assert err.max() <= 1e-9, (name, err.max(), got[err.argmax() // got.shape[1]])
+
+
+@pytest.mark.parametrize("name", [f for f in FILES if f not in REFUSED])
+def test_round_trips_through_toml_and_fis(name, tmp_path):
+    import dataclasses
+    import tomllib
+
+    from octofuzz.golden.fis_matlab import dumps_fis
+    from octofuzz.golden.spec_loader import spec_from_mapping
+    from octofuzz.golden.spec_toml import dumps_spec
+
+    spec = load_spec(DATA / name)
+    toml = spec_from_mapping(tomllib.loads(dumps_spec(spec)), label="x.toml")
+    assert dataclasses.replace(toml, source=spec.source) == spec
+    fis = tmp_path / "x.fis"
+    fis.write_text(dumps_fis(spec), encoding="utf-8")
+    again = load_spec(fis)
+    assert again.rules == spec.rules
+    assert again.inputs == spec.inputs and again.outputs == spec.outputs

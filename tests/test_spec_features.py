@@ -348,3 +348,34 @@ def test_fixed_config_refuses_sugeno():
     with pytest.raises(ConfigError) as info:
         load_fixed_config("paper-q", _spec(SUGENO))
     assert "is a Sugeno system (type = 'sugeno'" in str(info.value)
+
+
+def test_fixed_model_takes_the_new_shapes():
+    """The new MATLAB shapes go into the fixed path's membership ROMs and output tables as
+    any other shape: the paper spec with z / pi / s inputs and a gauss2 output set stays
+    within 0.5 % of each output's range of the float reference."""
+    import dataclasses
+
+    from octofuzz.golden.fixed import evaluate_fixed
+    from octofuzz.golden.spec_loader import validate_spec
+
+    paper = load_spec("paper")
+    sets = list(paper.inputs[0].sets)
+    sets[0] = FuzzySet("NL", "z", (-30.0, -10.0))
+    sets[3] = FuzzySet("Z", "pi", (-10.0, -2.0, 2.0, 10.0))
+    sets[-1] = FuzzySet("PL", "s", (10.0, 30.0))
+    out = list(paper.outputs[0].sets)
+    out[3] = FuzzySet(out[3].name, "gauss2", (-20.0, 60.0, 20.0, 60.0))
+    spec = validate_spec(
+        dataclasses.replace(
+            paper,
+            inputs=(dataclasses.replace(paper.inputs[0], sets=tuple(sets)), paper.inputs[1]),
+            outputs=(dataclasses.replace(paper.outputs[0], sets=tuple(out)), *paper.outputs[1:]),
+        )
+    )
+    x = np.random.default_rng(0).uniform(-30, 30, (5000, 2))
+    fixed = evaluate_fixed(spec, "paper-q", x)
+    ref = infer(spec, x).outputs
+    for j, var in enumerate(spec.outputs):
+        err = np.abs(fixed[var.name] - ref[:, j]).max() / (var.hi - var.lo)
+        assert err <= 0.005, (var.name, err)

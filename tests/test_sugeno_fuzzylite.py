@@ -147,7 +147,6 @@ def _fll(doc: dict) -> str:
     return "\n".join(out) + "\n"
 
 
-@pytest.mark.slow
 def test_sugeno_or_not_weights_equal_pyfuzzylite(tmp_path):
     rng = np.random.default_rng(17)
     docs = [_random_spec(rng, k) for k in range(30)]
