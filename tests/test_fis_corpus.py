@@ -51,7 +51,10 @@ def _num(tok: str) -> float:
     try:
         return float(tok)
     except ValueError:
-        return float(eval(tok, {"__builtins__": {}}, {"pi": math.pi}))  # e.g. -pi/4
+        # MATLAB's readfis evaluates the text: the corpus has [-pi/4 pi/4]
+        m = re.fullmatch(r"([-+]?)(\d*\.?\d*)\*?pi(?:/(\d+))?", tok)
+        assert m, tok
+        return (-1 if m[1] == "-" else 1) * float(m[2] or 1) * math.pi / float(m[3] or 1)
 
 
 def read_fis(text: str) -> dict:
