@@ -43,6 +43,7 @@ from __future__ import annotations
 import math
 import re
 import unicodedata
+import warnings
 
 from octofuzz.golden.errors import SpecError
 from octofuzz.golden.names import RESERVED_WORDS, check_variable_names, clean_identifier
@@ -202,8 +203,11 @@ def _constant_expression(text: str) -> float:
     if len(text) > 40:
         raise ValueError(text)
     try:
-        return value(ast.parse(text.replace("^", "**"), mode="eval").body)
-    except (SyntaxError, ZeroDivisionError, OverflowError, RecursionError):
+        with warnings.catch_warnings():  # "1e5pi": no SyntaxWarning on the user's terminal
+            warnings.simplefilter("ignore")
+            tree = ast.parse(text.replace("^", "**"), mode="eval")
+        return value(tree.body)
+    except (SyntaxError, ValueError, ZeroDivisionError, OverflowError, RecursionError):
         raise ValueError(text) from None
 
 

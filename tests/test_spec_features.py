@@ -379,3 +379,26 @@ def test_fixed_model_takes_the_new_shapes():
     for j, var in enumerate(spec.outputs):
         err = np.abs(fixed[var.name] - ref[:, j]).max() / (var.hi - var.lo)
         assert err <= 0.005, (var.name, err)
+
+
+@pytest.mark.parametrize(
+    ("text", "value"),
+    [("-pi/4", -math.pi / 4), ("2*pi", 2 * math.pi), ("pi^2", math.pi**2), ("(1+2)/4", 0.75)],
+)
+def test_fis_numbers_may_be_constant_expressions(tmp_path, text, value):
+    path = tmp_path / "e.fis"
+    path.write_text(FORGIVING.replace("Range = [-pi pi]", f"Range = [-100 {text}]"), "utf-8")
+    assert load_spec(path).inputs[0].hi == pytest.approx(value)
+
+
+@pytest.mark.parametrize("text", ["1e5pi", "__import__('os')", "9^99", "1/0", "x", "((" * 30])
+def test_fis_expressions_other_than_constants_are_refused_quietly(tmp_path, text):
+    import warnings
+
+    path = tmp_path / "e.fis"
+    path.write_text(FORGIVING.replace("Range = [-pi pi]", f"Range = [-100 {text}]"), "utf-8")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a SyntaxWarning would reach the user's terminal
+        with pytest.raises(SpecError) as info:
+            load_spec(path)
+    assert f"{path}: line 13: Range:" in str(info.value)
