@@ -402,3 +402,25 @@ def test_fis_expressions_other_than_constants_are_refused_quietly(tmp_path, text
         with pytest.raises(SpecError) as info:
             load_spec(path)
     assert f"{path}: line 13: Range:" in str(info.value)
+
+
+def test_a_config_object_does_not_bypass_the_refusal():
+    """A FixedConfig validated for the plain paper spec, handed (as an object) with the same
+    spec name but a weighted rule, must not be built as if the weight were 1."""
+    import dataclasses
+
+    from octofuzz.golden.fixed import evaluate_fixed
+    from octofuzz.golden.fixed.constants import build_constants
+
+    paper = load_spec("paper")
+    config = load_fixed_config("paper-q", paper)
+    weighted = dataclasses.replace(
+        paper, rules=(dataclasses.replace(paper.rules[0], weight=0.5), *paper.rules[1:])
+    )
+    for call in (
+        lambda: load_fixed_config(config, weighted),
+        lambda: build_constants(weighted, config),
+        lambda: evaluate_fixed(weighted, config, np.zeros((1, 2))),
+    ):
+        with pytest.raises(ConfigError, match="has weight 0.5: the fixed-point model"):
+            call()

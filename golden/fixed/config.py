@@ -23,6 +23,7 @@ __all__ = [
     "FixedConfig",
     "parse_fixed_config",
     "load_fixed_config",
+    "refuse_float_only",
 ]
 
 ARCHITECTURES = ("centroid", "wavg")
@@ -250,7 +251,7 @@ def parse_fixed_config(
 
     if spec.and_method not in ("min", "prod"):
         raise ctx.fail("fixed.architecture", f"spec and = {spec.and_method!r} is not supported")
-    _refuse_float_only(ctx, spec)
+    refuse_float_only(spec, label)
     samples = lanes = 0
     if arch == "centroid":
         if "centroid" not in doc:
@@ -310,9 +311,11 @@ def parse_fixed_config(
     )
 
 
-def _refuse_float_only(ctx, spec: FisSpec) -> None:
+def refuse_float_only(spec: FisSpec, label: str) -> None:
     """Refuse, naming the exact feature, what only the float reference evaluates so far:
-    Sugeno systems, NOT, rule weights and OR rules over several antecedents."""
+    Sugeno systems, NOT, rule weights, OR rules over several antecedents, inputs without
+    sets (``ConfigError`` ``LABEL: fixed.architecture: reason``)."""
+    ctx = _Ctx(label)
     if spec.is_sugeno:
         raise ctx.fail(
             "fixed.architecture",

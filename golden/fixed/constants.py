@@ -16,7 +16,7 @@ from fractions import Fraction
 import numpy as np
 
 from octofuzz.golden.errors import ConfigError
-from octofuzz.golden.fixed.config import FixedConfig, RoundingModes
+from octofuzz.golden.fixed.config import FixedConfig, RoundingModes, refuse_float_only
 from octofuzz.golden.fixed.exact_shapes import (
     exact_grid,
     grid_membership_exact,
@@ -254,5 +254,7 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
 
 
 def build_constants(spec: FisSpec, config: FixedConfig) -> FixedConstants:
-    """All constants for ``spec`` + ``config`` (cached); ``ConfigError`` if widths can overflow."""
+    """All constants for ``spec`` + ``config`` (cached); ``ConfigError`` if widths can overflow
+    or the spec has what only the float reference evaluates (Sugeno, NOT, weights, OR)."""
+    refuse_float_only(spec, config.source)
     return _build(spec, config)
