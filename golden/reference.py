@@ -1,17 +1,23 @@
 # SPDX-License-Identifier: MIT
-"""Float reference Mamdani engine: the yardstick for the fixed-point model and the RTL.
+"""Float reference engine (Mamdani and Sugeno): the yardstick for the fixed-point model and
+the RTL.
 
 ``infer(spec, x)`` evaluates a batch ``x`` (float ``(n, n_inputs)``, the inputs'
 units) in float64 and returns an :class:`InferenceResult`.
 
 1. Inputs outside ``[lo, hi]`` are clipped to it and flagged (``input_saturated``).
 2. Fuzzify: membership of each input in each of its sets (:mod:`octofuzz.golden.membership`).
-3. Firing strength of each rule: ``and`` (min | prod) over its antecedents
-   (a ``-`` cell is skipped).
+3. Firing strength of each rule: ``and`` (min | prod) over an AND rule's antecedents,
+   ``or`` (max | probor) over an OR rule's (a ``-`` cell is skipped, a NOT antecedent
+   counts ``1 - mu``), times the rule's weight.
 4. Per output, implication (min | prod) of each rule's strength with its
    consequent set sampled at ``resolution`` points of the output range, then
    aggregation (max | sum) over the rules that conclude on that output.
 5. Defuzzify (:mod:`octofuzz.golden.defuzz`; centroid, bisector, mom, som, lom).
+
+A Sugeno system replaces 4 and 5 by the weighted average (``wtaver``) or sum (``wtsum``)
+of its rules' constant / linear consequents. ``mode="matlab"`` evaluates a Mamdani system
+as MATLAB's ``evalfis`` does (:func:`infer`).
 
 If an output's aggregated set is empty (no rule with a consequent for it fired),
 that output is the midpoint of its range and ``no_rule_fired`` is set for the
