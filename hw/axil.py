@@ -42,14 +42,22 @@ from octofuzz.hw.regmap import RegisterMap
 
 __all__ = [
     "ADDR_BITS",
+    "BUSY_TIMEOUT",
     "AxiLiteFuzzy",
     "AxiLiteStreamTop",
     "STREAM_TOP_WAIVERS",
+    "TOP_PLANTS",
     "axil_top_groups",
     "render_axil_top",
 ]
 
 ADDR_BITS = 12
+
+#: Test-only defects of the glue (``plant`` of :class:`AxiLiteStreamTop`).
+TOP_PLANTS = frozenset({"unlatched_inputs", "busy_timeout"})
+
+#: Clocks the planted ``busy_timeout`` watchdog waits for a result (far beyond any BMC depth).
+BUSY_TIMEOUT = 1 << 16
 
 #: Verilator waivers of a bus module around a core with :mod:`amaranth.lib.stream` ports.
 STREAM_TOP_WAIVERS = (
@@ -82,7 +90,14 @@ class AxiLiteStreamTop(wiring.Component):
         is sign-extended to the field width).
     plant : frozenset[str]
         Test hook: the register file's defects (:data:`octofuzz.hw.axil_regfile.PLANTS`) and
-        ``"unlatched_inputs"`` (IN_* drive the core directly, as before the latch).
+        those of :data:`TOP_PLANTS`: ``"unlatched_inputs"`` (IN_* drive the core directly, as
+        before the latch), ``"busy_timeout"`` (a watchdog: BUSY drops after
+        :data:`BUSY_TIMEOUT` clocks without a result and a new START is accepted while the
+        core still holds the old input; too deep for any BMC, found by k-induction).
+
+    The glue's registers are attributes (:attr:`busy`, :attr:`pending`, :attr:`busy_at_write`,
+    :attr:`start`, :attr:`latched`, :attr:`held`), so that a formal harness can name them in
+    white-box invariants (docs/formal.md).
     """
 
     def __init__(self, *, core, regmap: RegisterMap, handshake, inputs, results, plant=frozenset()):
@@ -90,10 +105,32 @@ class AxiLiteStreamTop(wiring.Component):
         self.regmap = regmap
         plant = frozenset(plant)
         self._unlatched = "unlatched_inputs" in plant
-        self.regfile = AxiLiteRegisterFile(regmap=regmap, plant=plant - {"unlatched_inputs"})
+        self._timeout = "busy_timeout" in plant
+        self.regfile = AxiLiteRegisterFile(regmap=regmap, plant=plant - TOP_PLANTS)
         self._handshake = handshake
         self._inputs = list(inputs)
         self._results = list(results)
+        #: an input is offered to the core (its valid), from an accepted START to its handshake
+        self.pending = Signal(name="pending")
+        #: STATUS.BUSY: from an accepted START to the result
+        self.busy = Signal(name="busy")
+        #: BUSY as software read it in the clock of the START write (one clock late)
+        self.busy_at_write = Signal(name="busy_at_write")
+        #: the accepted START (the CTRL.START pulse while neither BUSY nor busy_at_write)
+        self.start = Signal(name="start")
+        #: ``{IN_* register name: the word latched at the accepted START}`` (drives the core)
+        self.latched = {}
+        for reg_name, _signal in self._inputs:
+            width = len(self._port(reg_name))
+            self.latched[reg_name] = Signal(
+                width, name=f"latched_{reg_name.lower()}", reset_less=True
+            )
+        #: the captured results, one per entry of ``results``: ``{"REG" or "REG.FIELD": held}``
+        self.held = {}
+        for k, (reg_name, field_name, signal) in enumerate(self._results):
+            shape = Value.cast(signal).shape()
+            key = reg_name if field_name is None else f"{reg_name}.{field_name}"
+            self.held[key] = Signal(shape, name=f"held_{k}_{reg_name.lower()}")
         super().__init__(AxiLiteSignature(addr_bits=regmap.addr_bits))
 
     def _port(self, reg_name: str, field_name: str | None = None, suffix: str = ""):
@@ -111,10 +148,12 @@ class AxiLiteStreamTop(wiring.Component):
         forward_bus(m, self, regs)
         m.submodules.core = ResetInserter({"sync": ~self.aresetn})(core)
         glue = Module()  # reset by aresetn like the core
-        pending = Signal()
-        busy = Signal()
-        busy_at_write = Signal()  # BUSY as software read it in the clock of the START write
-        start = Signal()
+        pending, busy, busy_at_write, start = (
+            self.pending,
+            self.busy,
+            self.busy_at_write,
+            self.start,
+        )
         result = Signal()
         # The START pulse comes a clock after its write: gate it with BUSY of that write clock
         # too, or a START written as the result arrives (BUSY still 1: ignored, as documented)
@@ -131,7 +170,7 @@ class AxiLiteStreamTop(wiring.Component):
         ]
         for reg_name, signal in self._inputs:
             word = self._port(reg_name)
-            latched = Signal(len(word), name=f"latched_{reg_name.lower()}", reset_less=True)
+            latched = self.latched[reg_name]
             with glue.If(start):
                 glue.d.sync += latched.eq(word)
             glue.d.comb += signal.eq(word if self._unlatched else latched)
@@ -141,11 +180,19 @@ class AxiLiteStreamTop(wiring.Component):
             glue.d.sync += pending.eq(0)
         with glue.If(result):
             glue.d.sync += busy.eq(0)
-        for k, (reg_name, field_name, signal) in enumerate(self._results):
-            value = Value.cast(signal)
-            held = Signal(value.shape(), name=f"held_{k}_{reg_name.lower()}")
+        if self._timeout:  # planted defect: give up on a core that has not answered
+            waited = Signal(range(BUSY_TIMEOUT), name="waited")
+            with glue.If(start | result):
+                glue.d.sync += waited.eq(0)
+            with glue.Elif(busy):
+                glue.d.sync += waited.eq(waited + 1)
+                with glue.If(waited == BUSY_TIMEOUT - 1):
+                    glue.d.sync += [busy.eq(0), pending.eq(0)]
+        for held, (reg_name, field_name, signal) in zip(
+            self.held.values(), self._results, strict=True
+        ):
             with glue.If(result):
-                glue.d.sync += held.eq(value)
+                glue.d.sync += held.eq(Value.cast(signal))
             glue.d.comb += self._port(reg_name, field_name).eq(held)
         m.submodules.glue = ResetInserter({"sync": ~self.aresetn})(glue)
         return m
@@ -156,7 +203,7 @@ class AxiLiteFuzzy(AxiLiteStreamTop):
 
     ``core``: any component with the fuzzy stream ports of
     :func:`octofuzz.hw.fuzzy_common.stream_signature` (``i`` / ``o``) and ``constants``
-    (:class:`octofuzz.golden.fixed.FixedConstants`); ``plant`` as the register file's.
+    (:class:`octofuzz.golden.fixed.FixedConstants`); ``plant`` as :class:`AxiLiteStreamTop`'s.
     """
 
     def __init__(self, *, core, regmap: RegisterMap, plant: frozenset[str] = frozenset()):

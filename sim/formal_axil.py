@@ -14,7 +14,9 @@ which the solver may set to anything in every clock, within the assumptions.
 - Bus top of a fuzzy core (:class:`octofuzz.hw.axil.AxiLiteFuzzy`): the core is replaced by
   :class:`CoreStub`, whose outputs are free (``f_core_*``) under the assumptions of a legal
   stream core (``stream.sv``); the datapath is gone, the glue (START, BUSY, result capture,
-  DONE) stays, and DONE is checked end to end.
+  DONE) stays, and DONE is checked end to end. :func:`axil_top_probes` brings the glue's and
+  the register file's registers out (``f_probe_*``) for the white-box invariants that make
+  the bus-level models inductive.
 
 :func:`regfile_tasks` and :func:`top_tasks` give the :class:`octofuzz.sim.formal.FormalTask` of
 each.
@@ -26,7 +28,7 @@ from collections.abc import Callable
 from importlib import resources
 
 from amaranth.back import rtlil
-from amaranth.hdl import Const, Instance, Module, Signal, Value
+from amaranth.hdl import Cat, Const, Instance, Module, Signal, Value
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -43,7 +45,8 @@ __all__ = [
     "property_sources",
     "regfile_tasks",
     "top_tasks",
-    "TOP_MODEL_DEPTH",
+    "TOP_INDUCTION_DEPTH",
+    "axil_top_probes",
 ]
 
 _PROPERTY_FILES = ("axil_slave.sv", "axil_regs.sv", "stream.sv")
@@ -168,7 +171,7 @@ def _protocol(m: Module, p: dict, *, addr_bits: int, reset_comb: bool = True) ->
     )
 
 
-def _watch(m: Module, p: dict, *, addr_bits: int, result) -> dict:
+def _watch(m: Module, p: dict, *, addr_bits: int, result, together: bool = False) -> dict:
     widths = {"wr_addr": addr_bits, "rd_addr": addr_bits, "wr_data": 32, "wr_strb": 4}
     names = ("wr_issue", "wr_addr", "wr_data", "wr_strb", "wr_active", "ar_hs", "rd_show")
     names += ("rd_addr", "rd_clean", "rd_quiet")
@@ -179,6 +182,7 @@ def _watch(m: Module, p: dict, *, addr_bits: int, result) -> dict:
     m.submodules.watch = Instance(
         "axil_watch",
         p_AW=addr_bits,
+        p_F_OPT_TOGETHER=int(together),
         **_clocked(p),
         **{f"i_i_{n}": p[f"s_axi_{n}"] for n in bus},
         i_i_result=result,
@@ -301,10 +305,13 @@ def _responses(m: Module, p: dict, w: dict, rmap: RegisterMap) -> None:
     )
 
 
-def _core_side(m: Module, p: dict, constants, *, check_input: bool):
+def _core_side(m: Module, p: dict, constants, *, check_input: bool, glue: bool = True):
     """The stub's assumptions (a legal core) and, with ``check_input``, the stream rules on
-    what the bus top offers the core. Returns the result strobe (output handshake)."""
+    what the bus top offers the core; with ``glue`` the white-box invariants of the glue
+    (``axil_glue_invariant``, probes of :func:`axil_top_probes`). Returns the result strobe
+    (output handshake)."""
     clocked = _clocked(p)
+    inflight = Signal(4, name="core_inflight")
     s_valid, s_ready = p["f_core_i__valid"], p["f_core_i__ready"]
     m_valid, m_ready = p["f_core_o__valid"], p["f_core_o__ready"]
     m.submodules.core = Instance(
@@ -315,7 +322,18 @@ def _core_side(m: Module, p: dict, constants, *, check_input: bool):
         i_i_s_ready=s_ready,
         i_i_m_valid=m_valid,
         i_i_m_ready=m_ready,
+        o_inflight=inflight,
     )
+    if glue:
+        m.submodules.inv_glue = Instance(
+            "axil_glue_invariant",
+            i_i_aresetn=p["aresetn"],
+            i_i_busy=p["f_probe_busy"],
+            i_i_pending=p["f_probe_pending"],
+            i_i_inflight=inflight,
+            i_i_start_pulse=p["f_probe_start_pulse"],
+            i_i_bvalid=p["s_axi_bvalid"],
+        )
     out_payload = Value.cast(p["f_core_o__payload"])
     m.submodules.core_out = Instance(
         "stream_handshake",
@@ -356,6 +374,7 @@ def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result
         if rw and reg.signal is None:  # IN_* (signal i.*): axil_input_latch below
             zero = sum(f.mask for f in reg.fields if f.access == "w1s")
             zero |= 0xFFFF_FFFF & ~sum(f.mask for f in reg.fields)
+            shadow = Signal(32, name=f"rw_{tag}_shadow")
             m.submodules[f"rw_{tag}"] = Instance(
                 "axil_rw_word",
                 **where,
@@ -365,10 +384,22 @@ def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result
                 **wr,
                 **rd,
                 i_i_rd_clean=w["rd_clean"],
+                o_o_shadow=shadow,
+            )
+            m.submodules[f"inv_rw_{tag}"] = Instance(
+                "model_is_rtl",
+                p_WIDTH=32,
+                i_i_when=Const(1, 1),
+                i_i_model=shadow,  # holds only the rw bits (0 elsewhere), as the probe
+                i_i_rtl=p[f"f_probe_word_{tag}"],
             )
         if reg.signal is not None and reg.signal.startswith("o."):
             name = reg.signal.removeprefix("o.")
             fmt = c.output_formats[c.output_names.index(name)]
+            have, shadow = (
+                Signal(name=f"out_{tag}_have"),
+                Signal(fmt.width, name=f"out_{tag}_shadow"),
+            )
             m.submodules[f"out_{tag}"] = Instance(
                 "axil_ro_result",
                 **where,
@@ -379,12 +410,22 @@ def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result
                 i_i_result=result,
                 i_i_value=p["f_core_o__payload"][name],
                 i_i_rd_quiet=w["rd_quiet"],
+                o_o_have=have,
+                o_o_shadow=shadow,
+            )
+            m.submodules[f"inv_out_{tag}"] = Instance(
+                "model_is_rtl",
+                p_WIDTH=fmt.width,
+                i_i_when=have,
+                i_i_model=shadow,
+                i_i_rtl=p[f"f_probe_held_{tag}"],
             )
     status, ctrl = rmap.by_name("STATUS"), rmap.by_name("CTRL")
 
     def bit(reg, name):
         return next(f.lsb for f in reg.fields if f.name == name)
 
+    done = {n: Signal(name=f"done_{n}") for n in ("pending", "cleared", "irq_en")}
     m.submodules.done = Instance(
         "axil_done_model",
         p_AW=ab,
@@ -401,6 +442,17 @@ def _top_model(m: Module, p: dict, w: dict, rmap: RegisterMap, constants, result
         i_i_rd_clean=w["rd_clean"],
         i_i_rd_quiet=w["rd_quiet"],
         i_i_irq=p["irq"],
+        **{f"o_o_{n}": v for n, v in done.items()},
+    )
+    m.submodules.inv_done = Instance(
+        "axil_done_invariant",
+        i_i_pending=done["pending"],
+        i_i_cleared=done["cleared"],
+        i_i_irq_en=done["irq_en"],
+        i_i_flag=p["f_probe_done_flag"],
+        i_i_irq_en_rtl=p["f_probe_irq_en"],
+        i_i_start_pulse=p["f_probe_start_pulse"],
+        i_i_busy_at_write=p["f_probe_busy_at_write"],
     )
     _responses(m, p, w, rmap)
 
@@ -417,6 +469,8 @@ def _latch_model(m: Module, p: dict, w: dict, rmap: RegisterMap, result) -> None
         where = {"p_AW": ab, "p_ADDR": _addr(reg.offset, ab)}
         rw = sum(f.mask for f in reg.fields if f.access == "rw")
         core_in = p["f_core_i__payload"][reg.signal.removeprefix("i.")]
+        state = {n: Signal(32, name=f"latch_{tag}_{n}") for n in ("shadow", "snap")}
+        state["running"] = Signal(name=f"latch_{tag}_running")
         m.submodules[f"latch_{tag}"] = Instance(
             "axil_input_latch",
             **where,
@@ -430,14 +484,67 @@ def _latch_model(m: Module, p: dict, w: dict, rmap: RegisterMap, result) -> None
             i_i_core_valid=p["f_core_i__valid"],
             i_i_core_in=core_in,
             i_i_past_ok=w["past_ok"],
+            **{f"o_o_{n}": v for n, v in state.items()},
+        )
+        m.submodules[f"inv_latch_{tag}"] = Instance(
+            "axil_latch_invariant",
+            p_WIDTH=len(core_in),
+            p_MASK=Const(rw, 32),
+            i_i_running=state["running"],
+            i_i_shadow=state["shadow"],
+            i_i_snap=state["snap"],
+            i_i_busy=p["f_probe_busy"],
+            i_i_start=p["f_probe_start"],
+            i_i_word=p[f"f_probe_word_{tag}"],
+            i_i_latched=p[f"f_probe_latched_{tag}"],
         )
 
 
 # ---- tasks ---------------------------------------------------------------------------------
 
-#: BMC depth of the bus top's register and latch models: at depth 20 their BMC did not end in
-#: 10 minutes here (each step about 3x the one before from step 12 on; docs/formal.md)
-TOP_MODEL_DEPTH = 12
+#: k of the bus top's induction proofs (docs/formal.md gives the smallest k measured to close)
+TOP_INDUCTION_DEPTH = 4
+
+
+def axil_top_probes(bus) -> dict:
+    """Registers of a one-at-a-time bus top (:class:`octofuzz.hw.axil.AxiLiteStreamTop`) that the
+    white-box invariants name: the glue's ``busy``, ``pending``, ``busy_at_write`` and accepted
+    ``start``; the register file's CTRL.START pulse, STATUS.DONE flag and CTRL.IRQ_EN bit;
+    ``word_<reg>``: the rw bits of each register holding rw fields, in their places of the
+    32-bit word; ``latched_<reg>`` of each IN_* word and ``held_<reg>`` of each OUT_* result."""
+    from octofuzz.hw.axil_regfile import field_port
+
+    rmap, rf = bus.regmap, bus.regfile
+
+    def port(reg_name, field_name):
+        reg = rmap.by_name(reg_name)
+        return getattr(rf, field_port(reg, next(f for f in reg.fields if f.name == field_name)))
+
+    probes = {
+        "busy": bus.busy,
+        "pending": bus.pending,
+        "busy_at_write": bus.busy_at_write,
+        "start": bus.start,
+        "start_pulse": port("CTRL", "START"),
+        "done_flag": port("STATUS", "DONE"),
+        "irq_en": port("CTRL", "IRQ_EN"),
+    }
+    for reg in rmap.registers:
+        tag = reg.name.lower()
+        rw = sorted((f for f in reg.fields if f.access == "rw"), key=lambda f: f.lsb)
+        if reg.value is None and rw:
+            parts, at = [], 0
+            for f in rw:
+                parts += [Const(0, f.lsb - at)] if f.lsb > at else []
+                parts.append(getattr(rf, field_port(reg, f)))
+                at = f.lsb + f.width
+            parts += [Const(0, 32 - at)] if at < 32 else []
+            probes[f"word_{tag}"] = Cat(*parts)
+        if reg.name in bus.latched:
+            probes[f"latched_{tag}"] = bus.latched[reg.name]
+        if reg.name in bus.held:
+            probes[f"held_{tag}"] = bus.held[reg.name]
+    return probes
 
 
 def formal_task(
@@ -501,18 +608,23 @@ def top_tasks(
     make_bus: Callable,
     latency: int = 1,
     prefix: str = "top",
+    mode: str = "prove",
+    depth: int = TOP_INDUCTION_DEPTH,
 ) -> dict[str, FormalTask]:
     """Tasks of the bus top ``make_bus(core)`` of a fuzzy core of ``constants``, with the
     core cut away (:class:`CoreStub`, ready while idle): ``protocol`` (slave rules and the
-    stream rules towards the core; BMC to depth 20), ``regs`` (bus-level register model,
-    DONE and irq end to end from the core's result) and ``latch`` (the core computes on the
-    IN_* words as they were at START, whatever is written to them while BUSY), both BMC to
-    :data:`TOP_MODEL_DEPTH`: models that see the top only through its ports do not close by
-    induction (the glue's state is not visible)."""
+    stream rules towards the core), ``regs`` (bus-level register model, DONE and irq end to
+    end from the core's result) and ``latch`` (the core computes on the IN_* words as they
+    were at START, whatever is written to them while BUSY). All three by k-induction
+    (``mode`` / ``depth``: ``"bmc"`` to look for a counterexample of a given length): the
+    white-box invariants tie the models' state to the top's registers
+    (:func:`axil_top_probes`, ``axil_regs.sv``)."""
     ab = rmap.addr_bits
 
     def dut():
-        return FormalDut(stub=CoreStub(constants, latency=latency), make_bus=make_bus)
+        return FormalDut(
+            stub=CoreStub(constants, latency=latency), make_bus=make_bus, probes=axil_top_probes
+        )
 
     def protocol(m, p):
         _protocol(m, p, addr_bits=ab)
@@ -521,17 +633,16 @@ def top_tasks(
     def regs(m, p):
         _protocol(m, p, addr_bits=ab)
         result = _core_side(m, p, constants, check_input=False)
-        w = _watch(m, p, addr_bits=ab, result=result)
+        w = _watch(m, p, addr_bits=ab, result=result, together=True)
         _top_model(m, p, w, rmap, constants, result)
 
     def latch(m, p):
         _protocol(m, p, addr_bits=ab)
         result = _core_side(m, p, constants, check_input=False)
-        w = _watch(m, p, addr_bits=ab, result=result)
+        w = _watch(m, p, addr_bits=ab, result=result, together=True)
         _latch_model(m, p, w, rmap, result)
 
     return {
-        "protocol": formal_task(f"{prefix}_protocol", "bmc", 20, dut(), protocol),
-        "regs": formal_task(f"{prefix}_regs", "bmc", TOP_MODEL_DEPTH, dut(), regs),
-        "latch": formal_task(f"{prefix}_latch", "bmc", TOP_MODEL_DEPTH, dut(), latch),
+        kind: formal_task(f"{prefix}_{kind}", mode, depth, dut(), attach)
+        for kind, attach in (("protocol", protocol), ("regs", regs), ("latch", latch))
     }

@@ -94,38 +94,54 @@ def test_each_planted_defect_fails_its_task(paper_wavg, plant, kind, names, tmp_
     assert result.trace is not None and result.trace.is_file()
 
 
-def _top_tasks(c, rmap):
+def _top_tasks(c, rmap, plant=frozenset(), **kw):
     from octofuzz.hw.axil import AxiLiteFuzzy
     from octofuzz.sim.formal_axil import top_tasks
-
-    return top_tasks(c, rmap, make_bus=lambda stub: AxiLiteFuzzy(core=stub, regmap=rmap), latency=5)
-
-
-def test_fuzzy_bus_top_keeps_the_bus_and_stream_rules(paper_wavg, tmp_path):
-    c, rmap = paper_wavg
-    result = _run(_top_tasks(c, rmap)["protocol"], tmp_path)
-    assert (result.mode, result.status) == ("bmc", "PASS"), result.summary()
-
-
-@pytest.mark.parametrize("kind", ["regs", "latch"])
-def test_fuzzy_bus_top_register_model(paper_wavg, kind, tmp_path):
-    c, rmap = paper_wavg
-    result = _run(_top_tasks(c, rmap)[kind], tmp_path)
-    assert result.status == "PASS", result.summary()
-
-
-def test_fuzzy_bus_top_without_the_input_latch_fails(paper_wavg, tmp_path):
-    """IN_* driving the core directly (before the latch): an IN_* write between START and the
-    core taking the input changes what the core computes on."""
-    from octofuzz.hw.axil import AxiLiteFuzzy
-    from octofuzz.sim.formal_axil import top_tasks
-
-    c, rmap = paper_wavg
-    plant = frozenset({"unlatched_inputs"})
 
     def make_bus(stub):
         return AxiLiteFuzzy(core=stub, regmap=rmap, plant=plant)
 
-    result = _run(top_tasks(c, rmap, make_bus=make_bus, latency=5)["latch"], tmp_path)
+    return top_tasks(c, rmap, make_bus=make_bus, latency=5, **kw)
+
+
+@pytest.mark.parametrize("kind", ["protocol", "regs", "latch"])
+def test_fuzzy_bus_top_is_proven(paper_wavg, kind, tmp_path):
+    """The slave and stream rules (protocol), the bus-level register model with DONE and irq
+    end to end (regs) and the input latch (latch), by k-induction."""
+    c, rmap = paper_wavg
+    result = _run(_top_tasks(c, rmap)[kind], tmp_path)
+    assert (result.mode, result.status) == ("prove", "PASS"), result.summary()
+
+
+def test_fuzzy_bus_top_without_the_input_latch_fails(paper_wavg, tmp_path):
+    """IN_* driving the core directly (before the latch): an IN_* write between START and the
+    core taking the input changes what the core computes on (BMC finds it at step 4)."""
+    c, rmap = paper_wavg
+    plant = frozenset({"unlatched_inputs"})
+    result = _run(_top_tasks(c, rmap, plant, mode="bmc", depth=20)["latch"], tmp_path)
     assert result.status == "FAIL", result.summary()
-    assert "a_core_input_latched_at_start" in result.failed_names(), result.summary()
+    assert result.failed_names() == {"a_core_input_latched_at_start"}, result.summary()
+
+
+# the glue invariants a BUSY that drops while the core still holds the input breaks
+TIMEOUT_BREAKS = {"a_busy_is_input_offered_or_in_core", "a_latch_running_is_busy_or_start"}
+
+
+def test_a_busy_timeout_is_found_by_induction_only(paper_wavg, tmp_path, monkeypatch):
+    """A watchdog that drops BUSY after 2^16 clocks without a result (and so accepts a START
+    while the core still holds the old input): BMC to depth 20 passes on it, the induction
+    step does not (the glue invariants name it); with the watchdog cut to 4 clocks, BMC
+    from reset reaches the same broken invariants, so the state is a reachable one."""
+    import octofuzz.hw.axil
+
+    c, rmap = paper_wavg
+    plant = frozenset({"busy_timeout"})
+    proof = _run(_top_tasks(c, rmap, plant)["latch"], tmp_path / "prove")
+    assert proof.status == "UNKNOWN", proof.summary()
+    assert proof.failed_names() and proof.failed_names() <= TIMEOUT_BREAKS, proof.summary()
+    bmc = _run(_top_tasks(c, rmap, plant, mode="bmc", depth=20)["latch"], tmp_path / "bmc")
+    assert bmc.status == "PASS", bmc.summary()
+    monkeypatch.setattr(octofuzz.hw.axil, "BUSY_TIMEOUT", 4)
+    short = _run(_top_tasks(c, rmap, plant, mode="bmc", depth=12)["latch"], tmp_path / "short")
+    assert short.status == "FAIL", short.summary()
+    assert short.failed_names() and short.failed_names() <= TIMEOUT_BREAKS, short.summary()

@@ -15,7 +15,11 @@
 `default_nettype none
 
 module axil_watch #(
-    parameter integer AW = 12
+    parameter integer AW = 12,
+    // 1: the slave takes AW and W in the same clock and answers each request in the next
+    // clock (octofuzz.hw.axil_regfile): assert what that means for the watcher's state (a
+    // white-box invariant for k-induction of a model built on the watcher)
+    parameter [0:0] F_OPT_TOGETHER = 1'b0
 ) (
     input wire          i_clk,
     input wire          i_aresetn,
@@ -102,6 +106,15 @@ module axil_watch #(
     assign o_rd_addr = ar_q;
     assign o_rd_clean = clean_q && !o_wr_active;
     assign o_rd_quiet = quiet_q && !i_result;
+    generate if (F_OPT_TOGETHER) begin : g_together
+        always @(*) begin
+            a_watch_no_half_write: assert(!aw_have && !w_have);
+            if (i_aresetn) begin
+                a_watch_write_open_is_bvalid: assert(wr_open == i_bvalid);
+                a_watch_read_open_is_rvalid: assert(rd_have == i_rvalid);
+            end
+        end
+    end endgenerate
 endmodule
 
 // A word with rw bits MASK (WSTRB honoured per byte) and bits ZERO that read 0.
@@ -122,11 +135,13 @@ module axil_rw_word #(
     input wire [AW-1:0] i_rd_addr,
     input wire          i_rd_clean,
     input wire [31:0]   i_rdata,
-    input wire          i_past_ok
+    input wire          i_past_ok,
+    output wire [31:0]  o_shadow       // the modelled word (rw bits), for white-box invariants
 );
     wire [31:0] bytes = {{8{i_wr_strb[3]}}, {8{i_wr_strb[2]}}, {8{i_wr_strb[1]}}, {8{i_wr_strb[0]}}};
     reg [31:0] shadow;
     initial shadow = RESET;
+    assign o_shadow = shadow;
     always @(posedge i_clk)
         if (!i_aresetn) shadow <= RESET;
         else if (i_wr_issue && i_wr_addr[AW-1:2] == ADDR[AW-1:2])
@@ -168,11 +183,15 @@ module axil_ro_result #(
     input wire [AW-1:0]    i_rd_addr,
     input wire             i_rd_quiet,
     input wire [31:0]      i_rdata,
-    input wire             i_past_ok
+    input wire             i_past_ok,
+    output wire            o_have,     // a result was delivered since reset
+    output wire [WIDTH-1:0] o_shadow   // the last one
 );
     reg have;
     reg [WIDTH-1:0] shadow;
     initial have = 1'b0;
+    assign o_have = have;
+    assign o_shadow = shadow;
     always @(posedge i_clk)
         if (!i_aresetn) have <= 1'b0;
         else if (i_result) begin have <= 1'b1; shadow <= i_value; end
@@ -208,7 +227,10 @@ module axil_done_model #(
     input wire          i_rd_quiet,
     input wire [31:0]   i_rdata,
     input wire          i_irq,
-    input wire          i_past_ok
+    input wire          i_past_ok,
+    output wire         o_pending,     // the model's state, for white-box invariants
+    output wire         o_cleared,
+    output wire         o_irq_en
 );
     wire to_status = i_wr_issue && i_wr_addr[AW-1:2] == STATUS_ADDR[AW-1:2];
     wire to_ctrl = i_wr_issue && i_wr_addr[AW-1:2] == CTRL_ADDR[AW-1:2];
@@ -218,6 +240,7 @@ module axil_done_model #(
     reg cleared;   // a clear was issued and no result arrived since
     reg irq_en;
     initial {pending, cleared, irq_en} = 3'b000;
+    assign {o_pending, o_cleared, o_irq_en} = {pending, cleared, irq_en};
     always @(posedge i_clk)
         if (!i_aresetn) {pending, cleared, irq_en} <= 3'b000;
         else begin
@@ -463,7 +486,10 @@ module axil_input_latch #(
     input wire             i_result,
     input wire             i_core_valid,
     input wire [WIDTH-1:0] i_core_in,
-    input wire             i_past_ok
+    input wire             i_past_ok,
+    output wire [31:0]     o_shadow,   // the word as written
+    output wire [31:0]     o_snap,     // the word at the START of the running inference
+    output wire            o_running   // an inference runs
 );
     wire [31:0] bytes = {{8{i_wr_strb[3]}}, {8{i_wr_strb[2]}}, {8{i_wr_strb[1]}}, {8{i_wr_strb[0]}}};
     wire to_word = i_wr_issue && i_wr_addr[AW-1:2] == ADDR[AW-1:2];
@@ -472,6 +498,7 @@ module axil_input_latch #(
     reg [31:0] shadow, snap;
     reg running;
     initial {shadow, running} = 33'h0;
+    assign {o_shadow, o_snap, o_running} = {shadow, snap, running};
     always @(posedge i_clk)
         if (!i_aresetn) {shadow, running} <= 33'h0;
         else begin
@@ -484,6 +511,84 @@ module axil_input_latch #(
     always @(*) if (i_past_ok && i_core_valid)
         a_core_input_latched_at_start: assert(i_core_in == snap[WIDTH-1:0]);
     always @(*) if (i_past_ok) c_written_while_running: cover(to_word && running);
+endmodule
+
+
+// ---- white-box invariants of a one-at-a-time bus top (octofuzz.hw.axil.AxiLiteStreamTop), which
+// make the bus-level models above inductive: they tie each model's state to the registers of
+// the register file and the glue it mirrors (probes of the design, f_probe_*).
+
+// A model's register equals the design's register it mirrors, wherever i_when holds.
+module model_is_rtl #(
+    parameter integer WIDTH = 1
+) (
+    input wire             i_when,
+    input wire [WIDTH-1:0] i_model,
+    input wire [WIDTH-1:0] i_rtl
+);
+    always @(*) if (i_when) a_model_is_rtl: assert(i_model == i_rtl);
+endmodule
+
+// The glue and the core stub: an accepted input is in exactly one place (offered to the core,
+// or in flight in it) while BUSY, and nowhere otherwise; the START pulse of the register file
+// comes only in the clock after a write (its response is on the bus).
+module axil_glue_invariant (
+    input wire       i_aresetn,
+    input wire       i_busy,
+    input wire       i_pending,
+    input wire [3:0] i_inflight,
+    input wire       i_start_pulse,
+    input wire       i_bvalid
+);
+    always @(*) begin
+        a_busy_is_input_offered_or_in_core: assert(i_busy == (i_pending || i_inflight != 0));
+        a_input_offered_or_in_core_not_both: assert(!(i_pending && i_inflight != 0));
+        if (i_aresetn && i_start_pulse) a_start_pulse_after_write: assert(i_bvalid);
+    end
+endmodule
+
+// DONE: a pending result (axil_done_model) is a set flag, a clear since the last result a
+// clear flag, the modelled IRQ_EN the register's bit; and a START pulse while a result is
+// pending is one written in the clock of that result (BUSY was 1 then: it is ignored).
+module axil_done_invariant (
+    input wire i_pending,
+    input wire i_cleared,
+    input wire i_irq_en,
+    input wire i_flag,
+    input wire i_irq_en_rtl,
+    input wire i_start_pulse,
+    input wire i_busy_at_write
+);
+    always @(*) begin
+        if (i_pending) a_pending_result_flag_set: assert(i_flag);
+        if (i_cleared) a_cleared_flag_clear: assert(!i_flag);
+        a_irq_en_is_rtl: assert(i_irq_en == i_irq_en_rtl);
+        if (i_pending && i_start_pulse) a_start_behind_result_ignored: assert(i_busy_at_write);
+    end
+endmodule
+
+// An IN_* word (axil_input_latch): the modelled word is the register file's; an inference runs
+// in the model exactly while the glue is BUSY or accepting a START; while BUSY the glue's
+// latched word is the model's snapshot, and while accepting the word is still the snapshot
+// (the START write was the last write).
+module axil_latch_invariant #(
+    parameter integer WIDTH = 8,
+    parameter [31:0] MASK = 32'hFFFF_FFFF
+) (
+    input wire             i_running,
+    input wire [31:0]      i_shadow,
+    input wire [31:0]      i_snap,
+    input wire             i_busy,
+    input wire             i_start,
+    input wire [WIDTH-1:0] i_word,
+    input wire [WIDTH-1:0] i_latched
+);
+    always @(*) begin
+        a_latch_word_is_rtl: assert(i_shadow[WIDTH-1:0] == i_word);
+        a_latch_running_is_busy_or_start: assert(i_running == (i_busy || i_start));
+        if (i_running && i_busy) a_latched_is_snap: assert(i_latched == i_snap[WIDTH-1:0]);
+        if (i_start) a_snap_is_word_at_start: assert((i_snap & MASK) == (i_shadow & MASK));
+    end
 endmodule
 
 `default_nettype wire
