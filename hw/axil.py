@@ -32,6 +32,7 @@ from amaranth.lib import wiring
 from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
 from octofuzz.hw.axil_regfile import (
     BUS_WAIVERS,
+    PLANTS,
     AxiLiteRegisterFile,
     AxiLiteSignature,
     axi_sync_domain,
@@ -104,6 +105,9 @@ class AxiLiteStreamTop(wiring.Component):
         self.core = core
         self.regmap = regmap
         plant = frozenset(plant)
+        known = PLANTS | TOP_PLANTS
+        if not plant <= known:
+            raise ValueError(f"unknown plant {sorted(plant - known)} (known: {sorted(known)})")
         self._unlatched = "unlatched_inputs" in plant
         self._timeout = "busy_timeout" in plant
         self.regfile = AxiLiteRegisterFile(regmap=regmap, plant=plant - TOP_PLANTS)

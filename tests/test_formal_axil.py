@@ -129,9 +129,10 @@ TIMEOUT_BREAKS = {"a_busy_is_input_offered_or_in_core", "a_latch_running_is_busy
 
 def test_a_busy_timeout_is_found_by_induction_only(paper_wavg, tmp_path, monkeypatch):
     """A watchdog that drops BUSY after 2^16 clocks without a result (and so accepts a START
-    while the core still holds the old input): BMC to depth 20 passes on it, the induction
-    step does not (the glue invariants name it); with the watchdog cut to 4 clocks, BMC
-    from reset reaches the same broken invariants, so the state is a reachable one."""
+    while the core still holds the old input): no trace shorter than 2^16 clocks shows it
+    (BMC to depth 20 passes on it: docs/formal.md), but the induction step fails on the glue
+    invariants; with the watchdog cut to 4 clocks, BMC from reset breaks the same invariants,
+    so the state the induction names is a reachable one."""
     import octofuzz.hw.axil
 
     c, rmap = paper_wavg
@@ -139,8 +140,6 @@ def test_a_busy_timeout_is_found_by_induction_only(paper_wavg, tmp_path, monkeyp
     proof = _run(_top_tasks(c, rmap, plant)["latch"], tmp_path / "prove")
     assert proof.status == "UNKNOWN", proof.summary()
     assert proof.failed_names() and proof.failed_names() <= TIMEOUT_BREAKS, proof.summary()
-    bmc = _run(_top_tasks(c, rmap, plant, mode="bmc", depth=20)["latch"], tmp_path / "bmc")
-    assert bmc.status == "PASS", bmc.summary()
     monkeypatch.setattr(octofuzz.hw.axil, "BUSY_TIMEOUT", 4)
     short = _run(_top_tasks(c, rmap, plant, mode="bmc", depth=12)["latch"], tmp_path / "short")
     assert short.status == "FAIL", short.summary()

@@ -4,6 +4,7 @@
 import re
 
 import numpy as np
+import pytest
 from axil_sim import edge, read, reset, simulate, write
 from hw_fixtures import constants_for, write_tiny
 
@@ -200,3 +201,12 @@ def test_c_header_q_format_helpers_convert_like_golden(tmp_path):
         if fmt_out.signed and raw >> (w - 1):
             raw -= 1 << w
         assert float(text) == raw / (1 << fmt_out.frac_bits)
+
+
+def test_bus_top_refuses_an_unknown_plant(tmp_path):
+    c = constants_for(*write_tiny(tmp_path, arch="wavg"))
+    core = make_core(c)
+    rmap = make_map(c, core)
+    with pytest.raises(ValueError, match=r"unknown plant \['typo'\] \(known: .*'busy_timeout'"):
+        AxiLiteFuzzy(core=core, regmap=rmap, plant={"typo", "clear_wins"})
+    AxiLiteFuzzy(core=core, regmap=rmap, plant={"busy_timeout", "clear_wins"})  # both known
