@@ -344,7 +344,7 @@ def build_rtl(
         out_dir,
         cores,
         write_text_atomic,
-        version=tool_versions()["octofuzz"],
+        version=tool_versions(("octofuzz",))["octofuzz"],
         block_design=board_files[0],
     )
 
