@@ -230,11 +230,15 @@ async def every_run_by_polling(dut):
         await _check_run_outputs(axil, run)
 
 
-@cocotb.test(skip=len(_CFG["runs"]) < 2 or not all(run["writes"] for run in _CFG["runs"][:2]))
+#: the input-latch bench needs two runs with input words; a top without them (the self-test)
+#: does not get it at all (not a skipped test: octofuzz.sim.runner counts a skip as a failure)
+_TWO_INPUT_RUNS = len(_CFG["runs"]) >= 2 and all(run["writes"] for run in _CFG["runs"][:2])
+
+
 async def inputs_written_while_busy_wait_for_the_next_start(dut):
     """START run 0, and queue run 1's input writes right behind it (back to back, so the first
     lands before the core has even taken its input): run 0's result is what it must be, as
-    the input words were latched at START; a second START then computes run 1. (Skipped
+    the input words were latched at START; a second START then computes run 1. (Not run
     for a top without input words: the self-test.)"""
     axil = await _setup(dut)
     ctrl, status = _CFG["ctrl"], _CFG["status"]
@@ -256,6 +260,14 @@ async def inputs_written_while_busy_wait_for_the_next_start(dut):
     else:
         raise AssertionError("DONE never set (second START)")
     await _check_run_outputs(axil, 1)
+
+
+if _TWO_INPUT_RUNS:
+    inputs_written_while_busy_wait_for_the_next_start = cocotb.test()(
+        inputs_written_while_busy_wait_for_the_next_start
+    )
+else:
+    del inputs_written_while_busy_wait_for_the_next_start
 
 
 @cocotb.test()
