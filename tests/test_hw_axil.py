@@ -203,6 +203,7 @@ def test_c_header_q_format_helpers_convert_like_golden(tmp_path):
         assert float(text) == raw / (1 << fmt_out.frac_bits)
 
 
+@pytest.mark.filterwarnings("ignore:.*created but never used")
 def test_bus_top_refuses_an_unknown_plant(tmp_path):
     c = constants_for(*write_tiny(tmp_path, arch="wavg"))
     core = make_core(c)
