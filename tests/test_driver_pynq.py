@@ -23,6 +23,20 @@ PYNQ_PYTHON = ROOT / "build" / "pynq-venv" / "bin" / "python"
 CONFIG = "paper-q8-wavg"
 
 
+def _package_view(site: Path) -> Path:
+    """``site/octofuzz`` laid out as ``pip install --no-deps .`` installs it (the rooms under
+    the one namespace, as pyproject's package-dir maps them), made of symlinks into this
+    checkout: what the board's Python sees after docs/bring-up.md step 3b, without
+    installing into the shared side venv on every run."""
+    package = site / "octofuzz"
+    package.mkdir(parents=True)
+    for entry in (ROOT / "octofuzz").iterdir():
+        (package / entry.name).symlink_to(entry)
+    for room in ("golden", "hw", "sim", "vision", "flight", "harvester", "explore"):
+        (package / room).symlink_to(ROOT / room)
+    return site
+
+
 @pytest.mark.skipif(
     not PYNQ_PYTHON.exists(),
     reason="build/pynq-venv is missing: `make pynq-venv` makes it (pynq 4.0 needs numpy < 2, "
@@ -47,7 +61,7 @@ def test_pynq_binding_on_a_fake_device(tmp_path):
     case = tmp_path / "case.pkl"
     case.write_bytes(pickle.dumps({"regmap": regmap, "table": table, "rows": rows}))
     out = tmp_path / "out.json"
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    env = {**os.environ, "PYTHONPATH": str(_package_view(tmp_path / "site"))}
     proc = subprocess.run(
         [str(PYNQ_PYTHON), str(ROOT / "tests" / "pynq_fake_device.py"), str(case), str(out)],
         env=env,

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -250,7 +251,7 @@ def test_matlab_som_lom_by_absolute_value():
 
 def test_cli_eval_matlab_reproduces_evalfis(capsys):
     # MATLAB documentation: evalfis(readfis('tipper'), [1 2]) = 5.5586
-    spec = "tests/data/fis/tipper.fis"
+    spec = str(Path(__file__).resolve().parent / "data" / "fis" / "tipper.fis")
     assert main(["eval", "--spec", spec, "--at", "service=1", "--at", "food=2", "--matlab"]) == 0
     tip = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("tip"))
     assert float(tip.split()[1]) == pytest.approx(5.5586, abs=5e-5)
