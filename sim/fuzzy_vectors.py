@@ -36,6 +36,7 @@ __all__ = [
     "exhaustive_raw",
     "exhaustive_chunks",
     "exhaustive_shard",
+    "exhaustive_rows",
 ]
 
 #: Table 4 of the paper: (dtheta, dphi) in degrees.
@@ -95,16 +96,28 @@ def exhaustive_shard(
     """``(start, rows)`` of the chunks numbered ``shard``, ``shard + shards``, ... of the
     exhaustive enumeration (``start`` = index of the first row in the whole enumeration)."""
     total = exhaustive_count(formats)
-    widths = [f.width for f in formats]
     for start in range(shard * chunk, total, chunk * shards):
-        index = np.arange(start, min(start + chunk, total), dtype=np.int64)
-        cols, shift = [], sum(widths)
-        for f, w in zip(formats, widths, strict=True):
-            shift -= w
-            address = (index >> shift) & ((1 << w) - 1)
-            # address 0 .. 2**w-1 in two's complement order -> raw from min to max
-            cols.append(f.from_address(address ^ (1 << (w - 1))) if f.signed else address)
-        yield start, np.stack(cols, axis=1)
+        yield start, exhaustive_rows(formats, start, min(start + chunk, total))
+
+
+def exhaustive_rows(formats: Sequence[QFormat], start: int, stop: int) -> np.ndarray:
+    """Rows ``start .. stop - 1`` of the exhaustive enumeration (the flattened input index).
+
+    Index ``n`` holds one digit per input, input 0 in the most significant bits: input ``k``'s
+    digit ``d`` (``0 .. 2**width_k - 1``) is its ``d``-th raw word counted from the format's
+    minimum (``min_raw + d``; for unsigned inputs, ``d`` itself)."""
+    total = exhaustive_count(formats)
+    if not 0 <= start <= stop <= total:
+        raise ValueError(f"rows {start}:{stop} outside the input space 0:{total}")
+    widths = [f.width for f in formats]
+    index = np.arange(start, stop, dtype=np.int64)
+    cols, shift = [], sum(widths)
+    for f, w in zip(formats, widths, strict=True):
+        shift -= w
+        address = (index >> shift) & ((1 << w) - 1)
+        # address 0 .. 2**w-1 in two's complement order -> raw from min to max
+        cols.append(f.from_address(address ^ (1 << (w - 1))) if f.signed else address)
+    return np.stack(cols, axis=1).reshape(len(index), len(formats))
 
 
 def exhaustive_raw(formats: Sequence[QFormat]) -> np.ndarray:

@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from octofuzz.golden import child_process
 from octofuzz.sim.runner import build_verilated
 
 __all__ = [
@@ -114,7 +115,9 @@ def run_stream_harness(
         str(reset_gap),
     ]
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=1 << 20)
+    # own process group, killed with this call (an exception, a cancelled task) or with the
+    # thread that started it (a killed worker): octofuzz.golden.child_process
+    proc = child_process.popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=1 << 20)
     failure: list[BaseException] = []
 
     def feed() -> None:
@@ -133,10 +136,15 @@ def run_stream_harness(
                 pass
 
     writer = threading.Thread(target=feed, daemon=True)
-    writer.start()
-    out = proc.stdout.read().decode()
-    writer.join()
-    code = proc.wait()
+    try:
+        writer.start()
+        out = proc.stdout.read().decode()
+        writer.join()
+        code = proc.wait()
+    except BaseException:
+        child_process.kill_group(proc)
+        raise
+    child_process.release(proc)
     seconds = time.perf_counter() - t0
     if failure:
         raise failure[0]

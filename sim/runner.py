@@ -42,12 +42,12 @@ import hashlib
 import json
 import os
 import shutil
-import subprocess
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from octofuzz.golden import child_process
 from octofuzz.golden.atomic_write import FOLDER_MARKER, atomic_folder, write_text_atomic
 from octofuzz.hw.verilator_env import (
     FAST_BUILD_MAKEFLAGS,
@@ -411,7 +411,7 @@ def build_verilated(
         make = ["make", "-j", str(jobs or min(2, os.cpu_count() or 1)), "-C", str(build_dir)]
         make += ["-f", f"{prefix}.mk", exe.name]
         for command in (cmd, make):
-            proc = subprocess.run(command, env=env, capture_output=True, text=True)
+            proc = child_process.run(command, env=env, capture_output=True, text=True)
             if proc.returncode != 0:
                 raise RuntimeError(
                     f"verilator build of {toplevel} failed ({proc.returncode}):\n"

@@ -1,0 +1,359 @@
+# SPDX-License-Identifier: MIT
+"""Sharded exhaustive cosimulation for real: a Dask scheduler and two workers on 127.0.0.1
+(real TCP, started and stopped here, bounded in time), a worker killed mid-run, the local
+pool, an interrupted run resumed, and the CLI's bad ``--range`` / ``--cluster`` values.
+
+The 8-bit configs (2 x 8-bit inputs, 65,536 pairs) share the harness builds of
+tests/test_cosim_fuzzy.py (content-keyed cache)."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from octofuzz.golden.fixed import build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim import shards as sh
+from octofuzz.sim.backends import DaskCluster, LocalPool
+
+pytestmark = pytest.mark.sim
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = ROOT / "golden" / "configs"
+TESTS = Path(__file__).resolve().parent
+DASK = Path(sys.executable).with_name("dask")
+#: how long starting the scheduler and the workers may take
+START_S = 90
+
+
+def _constants(name: str):
+    spec = load_spec("paper")
+    config = load_fixed_config(CONFIGS / f"{name}.toml", spec)
+    return spec, config, build_constants(spec, config)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+    except OSError:
+        return False
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=15)
+
+
+@contextlib.contextmanager
+def dask_cluster(folder: Path, *, workers: int = 2, env: dict | None = None):
+    """``dask scheduler`` + ``workers`` x ``dask worker`` (1 thread, no nanny) on 127.0.0.1;
+    yields ``(address, worker processes)``; everything is stopped on the way out."""
+    folder.mkdir(parents=True, exist_ok=True)
+    sched_file = folder / "scheduler.json"
+    penv = {**os.environ, **(env or {})}
+    penv["PYTHONPATH"] = os.pathsep.join(filter(None, [str(TESTS), penv.get("PYTHONPATH")]))
+    common = dict(env=penv, cwd=folder, start_new_session=True, stderr=subprocess.STDOUT)
+    procs: list[subprocess.Popen] = []
+    try:
+        log = open(folder / "scheduler.log", "w")  # noqa: SIM115 - closed with the process
+        procs.append(
+            subprocess.Popen(
+                [DASK, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard"]
+                + ["--scheduler-file", str(sched_file)],
+                stdout=log,
+                **common,
+            )
+        )
+        deadline = time.monotonic() + START_S
+        while not sched_file.is_file() or not sched_file.read_text().strip():
+            assert time.monotonic() < deadline, (folder / "scheduler.log").read_text()
+            time.sleep(0.1)
+        time.sleep(0.2)  # the file is written whole, but give it the moment
+        address = json.loads(sched_file.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        wprocs = []
+        for k in range(workers):
+            wlog = open(folder / f"worker{k}.log", "w")  # noqa: SIM115
+            wprocs.append(
+                subprocess.Popen(
+                    [DASK, "worker", address, "--host", "127.0.0.1", "--nthreads", "1"]
+                    + ["--no-nanny", "--no-dashboard", "--death-timeout", "60"]
+                    + ["--local-directory", str(folder / f"w{k}")],
+                    stdout=wlog,
+                    **common,
+                )
+            )
+        procs += wprocs
+        from distributed import Client
+
+        with Client(address, timeout=30) as client:
+            client.wait_for_workers(workers, timeout=START_S)
+        yield address, wprocs
+    finally:
+        for proc in reversed(procs):
+            _stop(proc)
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    with dask_cluster(tmp_path_factory.mktemp("dask")) as (address, _):
+        yield address
+
+
+def _octofuzz(*args, env=None):
+    return subprocess.run(
+        [sys.executable, "-m", "octofuzz", *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=600,
+        env={**os.environ, **(env or {})},
+    )
+
+
+def _ledger_entries(path: Path) -> list[dict]:
+    lines = path.read_text().splitlines()
+    return [json.loads(x) for x in lines[1:]]
+
+
+def _covers_once(entries, total: int) -> bool:
+    spans = sorted((e["start"], e["stop"]) for e in entries)
+    at = 0
+    for a, b in spans:
+        if a != at:
+            return False
+        at = b
+    return at == total
+
+
+@pytest.mark.xdist_group("cosim-q8")
+def test_tcp_cluster_exhaustive_8bit_no_mismatch(cluster, tmp_path):
+    ledger = tmp_path / "q8.shards.jsonl"
+    out = _octofuzz(
+        "cosim",
+        "--spec",
+        "paper",
+        "--fixed",
+        str(CONFIGS / "paper-q8.toml"),
+        "--exhaustive",
+        "--cluster",
+        cluster,
+        "--ledger",
+        str(ledger),
+        env={"OCTOFUZZ_PROGRESS": "1"},
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "compared     65536 vectors" in out.stdout
+    assert "mismatches   0" in out.stdout
+    assert f"16 run now on {cluster}" in out.stdout
+    assert "pairs/s" in out.stderr and "eta" in out.stderr  # the progress line
+    entries = _ledger_entries(ledger)
+    assert len(entries) == 16 and _covers_once(entries, 65536)
+    assert sum(e["count"] for e in entries) == 65536
+    assert all(e["mismatches"] == 0 for e in entries)
+
+
+@pytest.mark.xdist_group("cosim-q8-wavg")
+def test_tcp_cluster_finds_a_planted_lsb_in_its_shard(cluster, tmp_path):
+    spec, config, c = _constants("paper-q8-wavg")
+    plant = 40_000
+    header = sh.ledger_header(
+        c,
+        spec_name=spec.name,
+        config_name=config.name,
+        size=4096,
+        plant_lsb=False,
+        plant_at=plant,
+        idle_pct=20,
+        backpressure_pct=30,
+        seed=5,
+    )
+    ledger = sh.Ledger.open(tmp_path / "planted.jsonl", header)
+    with DaskCluster(cluster) as backend:
+        run = sh.run_sharded(
+            c,
+            backend=backend,
+            ledger=ledger,
+            lo=0,
+            hi=65536,
+            plant_at=plant,
+            idle_pct=20,
+            backpressure_pct=30,
+            seed=5,
+        )
+    assert run.count == 65536 and run.mismatches == 1
+    # pair 40000 = digits (156, 64) from the minimum -128 of each sQ7.0... input: (28, -64)
+    assert run.first[0]["index"] == plant
+    assert run.first[0]["text"].startswith("#40000: dtheta=28 dphi=-64: ")
+    bad = [e for e in _ledger_entries(ledger.path) if e["mismatches"]]
+    assert [(e["start"], e["stop"], e["mismatches"]) for e in bad] == [(36864, 40960, 1)]
+
+
+@pytest.mark.xdist_group("cosim-q8-wavg")
+def test_killed_worker_run_completes_each_shard_once(tmp_path):
+    marker = tmp_path / "killed-tool.pid"
+    env = {"OCTOFUZZ_TEST_KILL_MARKER": str(marker), "OCTOFUZZ_TEST_KILL_START": str(5 * 4096)}
+    spec, config, c = _constants("paper-q8-wavg")
+    header = sh.ledger_header(
+        c,
+        spec_name=spec.name,
+        config_name=config.name,
+        size=4096,
+        plant_lsb=False,
+        plant_at=None,
+        idle_pct=0,
+        backpressure_pct=0,
+        seed=0,
+    )
+    import cluster_tasks
+
+    ledger = sh.Ledger.open(tmp_path / "kill.jsonl", header)
+    with dask_cluster(tmp_path / "dask", env=env) as (address, workers):
+        with DaskCluster(address) as backend:
+            run = sh.run_sharded(
+                c,
+                backend=backend,
+                ledger=ledger,
+                lo=0,
+                hi=65536,
+                task=cluster_tasks.check_shard_killing_once,
+            )
+        dead = [w for w in workers if w.poll() is not None]
+        assert len(dead) == 1, "exactly one worker was killed"
+    assert marker.is_file()
+    tool = int(marker.read_text())
+    deadline = time.monotonic() + 10
+    while _alive(tool):
+        assert time.monotonic() < deadline, f"the killed worker's tool process {tool} lives on"
+        time.sleep(0.1)
+    entries = _ledger_entries(ledger.path)
+    assert len(entries) == 16 and _covers_once(entries, 65536)
+    assert run.count == 65536 and run.mismatches == 0
+    assert len({e["worker"] for e in entries}) <= 2
+
+
+@pytest.mark.parametrize(
+    "config",
+    [
+        pytest.param("paper-q8", marks=pytest.mark.xdist_group("cosim-q8")),
+        pytest.param("paper-q8-wavg", marks=pytest.mark.xdist_group("cosim-q8-wavg")),
+    ],
+)
+def test_local2_exhaustive_8bit(config, tmp_path):
+    ledger = tmp_path / "l.jsonl"
+    args = ["cosim", "--spec", "paper", "--fixed", str(CONFIGS / f"{config}.toml")]
+    out = _octofuzz(*args, "--exhaustive", "--cluster", "local:2", "--ledger", str(ledger))
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "compared     65536 vectors" in out.stdout
+    assert "mismatches   0" in out.stdout
+    entries = _ledger_entries(ledger)
+    assert _covers_once(entries, 65536)
+    # a finished run is not repeated
+    again = _octofuzz(*args, "--exhaustive", "--cluster", "local:2", "--ledger", str(ledger))
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert "shards       0 run now" in again.stdout and "16 from the ledger" in again.stdout
+    assert len(_ledger_entries(ledger)) == 16
+
+
+class _Interrupt(Exception):
+    pass
+
+
+@pytest.mark.xdist_group("cosim-q8-wavg")
+def test_interrupted_run_started_again_checks_only_the_missing_shards(tmp_path):
+    spec, config, c = _constants("paper-q8-wavg")
+    header = sh.ledger_header(
+        c,
+        spec_name=spec.name,
+        config_name=config.name,
+        size=4096,
+        plant_lsb=False,
+        plant_at=None,
+        idle_pct=0,
+        backpressure_pct=0,
+        seed=0,
+    )
+    path = tmp_path / "resume.jsonl"
+    seen = []
+
+    def stop_after_five(done, todo, per_s):
+        seen.append(done)
+        if len(seen) == 5:
+            raise KeyboardInterrupt
+
+    with LocalPool(1) as pool, pytest.raises(KeyboardInterrupt):
+        sh.run_sharded(
+            c,
+            backend=pool,
+            ledger=sh.Ledger.open(path, header),
+            lo=0,
+            hi=65536,
+            progress=stop_after_five,
+        )
+    first = _ledger_entries(path)
+    assert len(first) == 5
+    out = _octofuzz(
+        "cosim",
+        "--spec",
+        "paper",
+        "--fixed",
+        str(CONFIGS / "paper-q8-wavg.toml"),
+        "--exhaustive",
+        "--cluster",
+        "local:2",
+        "--shard-size",
+        "4096",
+        "--ledger",
+        str(path),
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "shards       11 run now" in out.stdout and "5 from the ledger" in out.stdout
+    assert "compared     65536 vectors" in out.stdout
+    entries = _ledger_entries(path)
+    assert entries[:5] == first  # the earlier shards are kept, not checked again
+    assert len(entries) == 16 and _covers_once(entries, 65536)
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--range", "5:3"], "--range: 5:3: START must be below STOP"),
+        (["--range", "0:65537"], "--range 0:65537: beyond the input space of 65,536 pairs"),
+        (["--range", "x:3"], "--range: 'x:3': expected START:STOP"),
+        (["--exhaustive", "--cluster", "local:0"], "--cluster local:0: worker count must be"),
+        (["--exhaustive", "--cluster", "udp://h:1"], "--cluster 'udp://h:1': expected local:N"),
+        (["--cluster", "local:2"], "--cluster: only for --exhaustive or --range runs"),
+        (["--range", "0:10", "--count", "5"], "--range: give it alone"),
+        (
+            ["--exhaustive", "--cluster", "tcp://127.0.0.1:1"],
+            "--cluster tcp://127.0.0.1:1: no Dask scheduler answered within 5 s",
+        ),
+    ],
+)
+def test_cli_bad_range_and_cluster(args, message, tmp_path):
+    ledger = tmp_path / "l.jsonl"
+    cfg = str(CONFIGS / "paper-q8-wavg.toml")
+    out = _octofuzz("cosim", "--spec", "paper", "--fixed", cfg, "--ledger", str(ledger), *args)
+    assert out.returncode == 2, out.stdout + out.stderr
+    assert out.stderr.startswith("octofuzz: error: " + message), out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
+    assert not ledger.exists()
