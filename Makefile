@@ -80,9 +80,12 @@ bench: $(STAMP)
 cosim-mexhat: $(STAMP)
 	$(BIN)/python -m octofuzz.vision.mexhat_cosim --size 1280x720 --count 3
 
+## make verify-exhaustive [CLUSTER=local:N|tcp://HOST:PORT]: shards with a ledger in build/cosim/
+## (a rerun on unchanged code reads it; docs/cosim.md)
+CLUSTER ?= local:2
 verify-exhaustive: $(STAMP)
-	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q.toml --exhaustive
-	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q-wavg.toml --exhaustive
+	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q.toml --exhaustive --cluster $(CLUSTER)
+	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q-wavg.toml --exhaustive --cluster $(CLUSTER)
 
 ## make pynq-venv: build/pynq-venv for tests/test_driver_pynq.py (pynq 4.0 needs numpy < 2)
 pynq-venv: build/pynq-venv/.installed-stamp

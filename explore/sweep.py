@@ -54,6 +54,7 @@ __all__ = [
     "make_config",
     "combinations",
     "sweep",
+    "measure_point",
     "read_rows",
     "device_cost",
     "device_overflows",
@@ -638,6 +639,7 @@ def sweep(
     prune: bool = False,
     progress: Callable[[int, int, SweepRow], None] | None = None,
     setup_extra: str = "",
+    backend=None,
 ) -> list[SweepRow]:
     """Measure every assignment; append each row to ``csv_path`` as soon as it is done.
 
@@ -654,6 +656,13 @@ def sweep(
     and a point that is at least as wide in every width as a point already meeting the budget
     is not measured (status ``skipped: ...``): it cannot be a cheaper answer if resources never
     shrink when a width grows.
+
+    ``backend`` (an :class:`octofuzz.sim.backends.Backend`): the points not in the CSV are
+    measured there at once, :func:`measure_point` per task, each row appended as its task
+    finishes (completion order; the returned list is in sweep order). Pruning needs the
+    narrow points' answers first, so a backend measures every point (``prune`` is ignored).
+    ``estimate`` and ``estimate_if`` must then pickle (a
+    :class:`~octofuzz.explore.resources.ResourceEstimator` does).
     """
     if screen is not None and (screen < 2 or (grid - 1) % (screen - 1)):
         raise UserError(
@@ -673,6 +682,24 @@ def sweep(
     }
     rows: list[SweepRow] = []
     total = len(assignments)
+    if backend is not None:
+        return _sweep_on(
+            backend,
+            spec,
+            base,
+            assignments,
+            done=done,
+            names=names,
+            path=path,
+            columns=columns,
+            setup=setup,
+            grid=grid,
+            estimate=estimate,
+            budget=budget,
+            screen=screen,
+            estimate_if=estimate_if,
+            progress=progress,
+        )
     if prune:
         assignments = size_order(assignments)
     for k, assignment in enumerate(assignments, start=1):
@@ -696,33 +723,70 @@ def sweep(
             if progress:
                 progress(k, total, row)
             continue
-        try:
-            config, _doc = make_config(spec, base, assignment)
-        except ConfigError as exc:
-            row.status = f"invalid: {exc}"
-            config = None
-        if config is not None:
-            row.config, row.architecture = config.name, config.architecture
-            report = None
-            if budget is not None and screen is not None:
-                quick = quant_errors(spec, config, points_per_input=screen)
-                if not budget.met_by(quick):
-                    report, row.budget_ok = quick, "no"
-                    row.status = f"ok (screened on {screen} points per input)"
-            if report is None:
-                report = quant_errors(spec, config, points_per_input=grid)
-                if budget is not None:
-                    row.budget_ok = "yes" if budget.met_by(report) else "no"
-            _fill_errors(row, report)
-            if estimate is not None and (estimate_if is None or estimate_if(row)):
-                est = estimate(config)
-                row.resources = {k: est[k] for k in _RESOURCE_COLUMNS}
-        row.seconds = time.monotonic() - t0
+        row = measure_point((spec, base, assignment, grid, budget, screen, estimate, estimate_if))
         _append(path, columns, _row_dict(row, setup, outs))
         rows.append(row)
         if progress:
             progress(k, total, row)
     return rows
+
+
+def measure_point(item) -> SweepRow:
+    """One sweep point ``(spec, base, assignment, grid, budget, screen, estimate,
+    estimate_if)``: its config, errors and (optional) resources (a backend task)."""
+    spec, base, assignment, grid, budget, screen, estimate, estimate_if = item
+    t0 = time.monotonic()
+    row = SweepRow(params=dict(assignment))
+    try:
+        config, _doc = make_config(spec, base, assignment)
+    except ConfigError as exc:
+        row.status = f"invalid: {exc}"
+        config = None
+    if config is not None:
+        row.config, row.architecture = config.name, config.architecture
+        report = None
+        if budget is not None and screen is not None:
+            quick = quant_errors(spec, config, points_per_input=screen)
+            if not budget.met_by(quick):
+                report, row.budget_ok = quick, "no"
+                row.status = f"ok (screened on {screen} points per input)"
+        if report is None:
+            report = quant_errors(spec, config, points_per_input=grid)
+            if budget is not None:
+                row.budget_ok = "yes" if budget.met_by(report) else "no"
+        _fill_errors(row, report)
+        if estimate is not None and (estimate_if is None or estimate_if(row)):
+            est = estimate(config)
+            row.resources = {k: est[k] for k in _RESOURCE_COLUMNS}
+    row.seconds = time.monotonic() - t0
+    return row
+
+
+def _sweep_on(backend, spec, base, assignments, *, done, names, path, columns, setup, **kw):
+    outs = list(spec.output_names)
+    total = len(assignments)
+    keys = [tuple(str(a[n]) for n in names) for a in assignments]
+    rows: dict[tuple, SweepRow] = {key: done[key] for key in keys if key in done}
+    progress = kw.pop("progress")
+    k = 0
+    for key in keys:
+        if key in rows:
+            k += 1
+            if progress:
+                progress(k, total, rows[key])
+    todo = [
+        (spec, base, a, kw["grid"], kw["budget"], kw["screen"], kw["estimate"], kw["estimate_if"])
+        for a, key in zip(assignments, keys, strict=True)
+        if key not in rows
+    ]
+    for item, row in backend.map_unordered(measure_point, todo):
+        key = tuple(str(item[2][n]) for n in names)
+        _append(path, columns, _row_dict(row, setup, outs))
+        rows[key] = row
+        k += 1
+        if progress:
+            progress(k, total, row)
+    return [rows[key] for key in keys]
 
 
 def _split(params: dict) -> tuple[dict, tuple]:

@@ -234,11 +234,26 @@ def check_shard(job: ShardJob) -> ShardResult:
     )
 
 
+def _lock(path: Path):
+    """An exclusive lock on ``<ledger>.lock`` (two runs on one ledger would repeat shards)."""
+    import fcntl
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle = open(path.with_name(path.name + ".lock"), "w")  # noqa: SIM115 - held while open
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        handle.close()
+        raise UserError(f"--ledger {path}: another run is using it; wait for it to end") from None
+    return handle
+
+
 class Ledger:
     """The finished shards of one run's space, in a JSON-lines file (module docstring)."""
 
-    def __init__(self, path: Path, header: dict, entries: list[dict]):
+    def __init__(self, path: Path, header: dict, entries: list[dict], lock=None):
         self.path, self.header, self.entries = path, header, entries
+        self._lock = lock
 
     @classmethod
     def open(cls, path, header: dict, *, fresh: bool = False) -> Ledger:
@@ -247,15 +262,26 @@ class Ledger:
         path = Path(path)
         if path.exists() and not path.is_file():
             raise UserError(f"--ledger {path}: is not a regular file")
+        lock = _lock(path)
+        try:
+            return cls._open(path, header, fresh, lock)
+        except BaseException:
+            lock.close()
+            raise
+
+    @classmethod
+    def _open(cls, path: Path, header: dict, fresh: bool, lock) -> Ledger:
         if fresh and path.is_file():
             path.unlink()
         if not path.is_file() or path.stat().st_size == 0:
             path.parent.mkdir(parents=True, exist_ok=True)
             with path.open("w", encoding="utf-8") as fh:
                 fh.write(json.dumps(header, sort_keys=True) + "\n")
-            return cls(path, header, [])
+            return cls(path, header, [], lock)
         data = path.read_bytes()
         lines = data.split(b"\n")
+        if not data.endswith(b"\n"):
+            lines[-1] = b""  # no newline yet: cut short, even if it parses
         try:
             old = json.loads(lines[0])
             if not isinstance(old, dict) or old.get("kind") != LEDGER_KIND:
@@ -293,7 +319,13 @@ class Ledger:
         if good < len(data):
             with path.open("r+b") as fh:
                 fh.truncate(good)
-        return cls(path, header, entries)
+        return cls(path, header, entries, lock)
+
+    def close(self) -> None:
+        """Let another run open the ledger (also when this object is collected)."""
+        if self._lock is not None:
+            self._lock.close()
+            self._lock = None
 
     def done(self) -> list[tuple[int, int]]:
         return [(int(e["start"]), int(e["stop"])) for e in self.entries]

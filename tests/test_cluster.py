@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """Sharded exhaustive cosimulation for real: a Dask scheduler and two workers on 127.0.0.1
 (real TCP, started and stopped here, bounded in time), a worker killed mid-run, the local
-pool, an interrupted run resumed, and the CLI's bad ``--range`` / ``--cluster`` values.
+pool, an interrupted run resumed (bad ``--range`` / ``--cluster`` values: tests/test_shards.py).
 
 The 8-bit configs (2 x 8-bit inputs, 65,536 pairs) share the harness builds of
 tests/test_cosim_fuzzy.py (content-keyed cache)."""
@@ -201,7 +201,7 @@ def test_tcp_cluster_finds_a_planted_lsb_in_its_shard(cluster, tmp_path):
             seed=5,
         )
     assert run.count == 65536 and run.mismatches == 1
-    # pair 40000 = digits (156, 64) from the minimum -128 of each sQ7.0... input: (28, -64)
+    # pair 40000 = digits (156, 64) from the minimum raw word -128 of each sQ5.2 input: (28, -64)
     assert run.first[0]["index"] == plant
     assert run.first[0]["text"].startswith("#40000: dtheta=28 dphi=-64: ")
     bad = [e for e in _ledger_entries(ledger.path) if e["mismatches"]]
@@ -274,10 +274,6 @@ def test_local2_exhaustive_8bit(config, tmp_path):
     assert len(_ledger_entries(ledger)) == 16
 
 
-class _Interrupt(Exception):
-    pass
-
-
 @pytest.mark.xdist_group("cosim-q8-wavg")
 def test_interrupted_run_started_again_checks_only_the_missing_shards(tmp_path):
     spec, config, c = _constants("paper-q8-wavg")
@@ -300,15 +296,10 @@ def test_interrupted_run_started_again_checks_only_the_missing_shards(tmp_path):
         if len(seen) == 5:
             raise KeyboardInterrupt
 
+    led = sh.Ledger.open(path, header)
     with LocalPool(1) as pool, pytest.raises(KeyboardInterrupt):
-        sh.run_sharded(
-            c,
-            backend=pool,
-            ledger=sh.Ledger.open(path, header),
-            lo=0,
-            hi=65536,
-            progress=stop_after_five,
-        )
+        sh.run_sharded(c, backend=pool, ledger=led, lo=0, hi=65536, progress=stop_after_five)
+    led.close()
     first = _ledger_entries(path)
     assert len(first) == 5
     out = _octofuzz(
@@ -331,29 +322,3 @@ def test_interrupted_run_started_again_checks_only_the_missing_shards(tmp_path):
     entries = _ledger_entries(path)
     assert entries[:5] == first  # the earlier shards are kept, not checked again
     assert len(entries) == 16 and _covers_once(entries, 65536)
-
-
-@pytest.mark.parametrize(
-    "args, message",
-    [
-        (["--range", "5:3"], "--range: 5:3: START must be below STOP"),
-        (["--range", "0:65537"], "--range 0:65537: beyond the input space of 65,536 pairs"),
-        (["--range", "x:3"], "--range: 'x:3': expected START:STOP"),
-        (["--exhaustive", "--cluster", "local:0"], "--cluster local:0: worker count must be"),
-        (["--exhaustive", "--cluster", "udp://h:1"], "--cluster 'udp://h:1': expected local:N"),
-        (["--cluster", "local:2"], "--cluster: only for --exhaustive or --range runs"),
-        (["--range", "0:10", "--count", "5"], "--range: give it alone"),
-        (
-            ["--exhaustive", "--cluster", "tcp://127.0.0.1:1"],
-            "--cluster tcp://127.0.0.1:1: no Dask scheduler answered within 5 s",
-        ),
-    ],
-)
-def test_cli_bad_range_and_cluster(args, message, tmp_path):
-    ledger = tmp_path / "l.jsonl"
-    cfg = str(CONFIGS / "paper-q8-wavg.toml")
-    out = _octofuzz("cosim", "--spec", "paper", "--fixed", cfg, "--ledger", str(ledger), *args)
-    assert out.returncode == 2, out.stdout + out.stderr
-    assert out.stderr.startswith("octofuzz: error: " + message), out.stderr
-    assert len(out.stderr.strip().splitlines()) == 1
-    assert not ledger.exists()

@@ -5,6 +5,7 @@ budget.
 Synthesis is replaced by a fake estimator (a fixed formula of the widths); grids are tiny."""
 
 import csv
+import os
 import shutil
 import subprocess
 import sys
@@ -531,3 +532,70 @@ def test_setup_hash_covers_the_golden_sources(tmp_path):
     with (package / "golden" / "qformat.py").open("a") as fh:
         fh.write("# one more byte of golden/ code\n")
     assert setup_hash().strip() not in (before, "")  # other code: measured again
+
+
+class WidthEstimate:
+    """A fake estimator that pickles (a module-level class) and records the worker's pid."""
+
+    setup_key = "fake"
+
+    def __call__(self, config):
+        est = fake_estimate()(config)
+        return {**est, "latency": os.getpid()}
+
+
+@pytest.mark.slow
+def test_sweep_on_a_local_pool_matches_the_serial_sweep_and_resumes(tmp_path):
+    from octofuzz.sim.backends import LocalPool
+
+    combos = ex.combinations(AXES)
+    serial = ex.sweep(SPEC, BASE, combos, csv_path=tmp_path / "serial.csv", grid=5)
+    path = tmp_path / "pool.csv"
+    seen = []
+
+    def stop_after_one(k, n, row):
+        seen.append(k)
+        if k == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        ex.sweep(SPEC, BASE, combos, csv_path=path, grid=5, progress=stop_after_one)
+    first = _csv_rows(path)
+    assert len(first) == 1
+    with LocalPool(2) as pool:
+        rows = ex.sweep(
+            SPEC, BASE, combos, csv_path=path, grid=5, estimate=WidthEstimate(), backend=pool
+        )
+    # the estimator changes the setup key: every point is measured again, on the workers
+    assert [r.params for r in rows] == combos
+    assert [r.max_abs for r in rows] == [r.max_abs for r in serial]
+    assert all(r.resources["latency"] != os.getpid() for r in rows)  # measured in the workers
+    # resumed with the same setup: nothing is measured again
+    on_disk = _csv_rows(path)
+    with LocalPool(2) as pool:
+        again = ex.sweep(
+            SPEC, BASE, combos, csv_path=path, grid=5, estimate=WidthEstimate(), backend=pool
+        )
+    assert _csv_rows(path) == on_disk
+    for a, b in zip(again, serial, strict=True):  # the CSV holds 6 significant digits
+        assert a.max_abs == pytest.approx(b.max_abs, rel=1e-5)
+
+
+@pytest.mark.slow
+def test_cli_sweep_on_local_2_writes_every_row(tmp_path, capsys):
+    out = tmp_path / "ex"
+    args = ["explore", "--spec", "paper", "--vary", "input.width=8:10", "--grid", "5"]
+    assert main([*args, "--no-synth", "--cluster", "local:2", "--out", str(out)]) == 0
+    rows = _csv_rows(out / "sweep.csv")
+    assert sorted(int(r["input.width"]) for r in rows) == [8, 9, 10]
+    config, _ = ex.make_config(SPEC, BASE, {"input.width": 9})
+    q = quant_errors(SPEC, config, points_per_input=5)
+    nine = next(r for r in rows if r["input.width"] == "9")
+    assert float(nine["worst_max_pct"]) == pytest.approx(q.worst_pct, rel=1e-5)
+
+
+def test_cli_sweep_bad_cluster(tmp_path, capsys):
+    args = ["explore", "--spec", "paper", "--vary", "input.width=8:9", "--no-synth"]
+    assert main([*args, "--cluster", "local:0", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == "octofuzz: error: --cluster local:0: worker count must be in [1, 64]"

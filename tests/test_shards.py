@@ -71,6 +71,7 @@ def test_ledger_resumes_drops_a_cut_line_and_refuses_other_code(tmp_path):
     led = Ledger.open(path, _header())
     led.add(_result(0, 16))
     led.add(_result(16, 32, mismatches=2))
+    led.close()
     # a run killed while writing its third line
     with path.open("a") as fh:
         fh.write('{"start": 32, "stop": 4')
@@ -78,6 +79,7 @@ def test_ledger_resumes_drops_a_cut_line_and_refuses_other_code(tmp_path):
     assert again.done() == [(0, 16), (16, 32)]
     assert path.read_text().endswith("}\n")  # the cut line is gone; that shard runs again
     assert plan_shards(0, 64, 16, again.done()) == [(32, 48), (48, 64)]
+    again.close()
     other = _header(code={"golden": "x" * 64, "hw": "h" * 64, "sim": "s" * 64})
     with pytest.raises(UserError, match=r"other golden/ code \(gggggggggggg, this is xxxxxx"):
         Ledger.open(path, other)
@@ -85,6 +87,21 @@ def test_ledger_resumes_drops_a_cut_line_and_refuses_other_code(tmp_path):
         Ledger.open(path, _header(shard_size=8))
     assert Ledger.open(path, other, fresh=True).done() == []
     assert json.loads(path.read_text().splitlines()[0])["code"]["golden"] == "x" * 64
+
+
+def test_ledger_drops_a_whole_last_line_without_its_newline_and_locks(tmp_path):
+    path = tmp_path / "l.jsonl"
+    led = Ledger.open(path, _header())
+    led.add(_result(0, 16))
+    led.close()
+    text = path.read_text()
+    path.write_text(text + json.dumps(_result(16, 32).line()))  # complete JSON, no newline
+    again = Ledger.open(path, _header())
+    assert again.done() == [(0, 16)] and path.read_text() == text
+    with pytest.raises(UserError, match="another run is using it"):
+        Ledger.open(path, _header())
+    again.close()
+    Ledger.open(path, _header()).close()
 
 
 def test_ledger_refuses_a_file_that_is_not_one(tmp_path):
@@ -213,3 +230,37 @@ def test_worker_sigterm_handler_kills_running_groups(tmp_path):
     while _alive(pid):
         assert time.monotonic() < deadline, f"tool process {pid} outlived SIGTERM"
         time.sleep(0.05)
+
+
+CFG = str(ROOT / "golden" / "configs" / "paper-q8-wavg.toml")
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--range", "5:3"], "--range: 5:3: START must be below STOP"),
+        (["--range", "0:65537"], "--range 0:65537: beyond the input space of 65,536 pairs"),
+        (["--range", "x:3"], "--range: 'x:3': expected START:STOP"),
+        (["--exhaustive", "--cluster", "local:0"], "--cluster local:0: worker count must be"),
+        (["--exhaustive", "--cluster", "udp://h:1"], "--cluster 'udp://h:1': expected local:N"),
+        (["--cluster", "local:2"], "--cluster: only for --exhaustive or --range runs"),
+        (["--range", "0:10", "--count", "5"], "--range: give it alone"),
+        (["--range", "0:10", "--plant-lsb-at", "10"], "--plant-lsb-at 10: outside the range 0:10"),
+        pytest.param(
+            ["--exhaustive", "--cluster", "tcp://127.0.0.1:1"],
+            "--cluster tcp://127.0.0.1:1: no Dask scheduler answered within 5 s",
+            marks=pytest.mark.slow,
+        ),
+    ],
+)
+def test_cli_bad_range_and_cluster(args, message, tmp_path, capsys):
+    """One line, exit 2, before any tool starts (the tool guard would fail the test) and
+    without writing the ledger."""
+    from octofuzz.cli import main
+
+    ledger = tmp_path / "l.jsonl"
+    assert main(["cosim", "--spec", "paper", "--fixed", CFG, "--ledger", str(ledger), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("octofuzz: error: " + message), err
+    assert len(err.strip().splitlines()) == 1
+    assert not ledger.exists()

@@ -122,6 +122,13 @@ def register(tree) -> None:
         action="store_true",
         help="discard rows of an earlier run in OUT/sweep.csv instead of resuming",
     )
+    p.add_argument(
+        "--cluster",
+        default=None,
+        metavar="local:N|tcp://HOST:PORT",
+        help="measure the sweep's points in parallel: N local worker processes or a Dask "
+        "scheduler (pip install 'octofuzz[cluster]'); rows are written as points finish",
+    )
     p.add_argument("--yes", action="store_true", help="start a sweep estimated over 4 hours")
     p.set_defaults(func=run)
 
@@ -145,7 +152,9 @@ def run(args) -> int:
     from octofuzz.golden.atomic_write import write_text_atomic
     from octofuzz.golden.errors import UserError
     from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.sim.backends import open_backend, parse_cluster
 
+    cluster = parse_cluster(args.cluster) if args.cluster is not None else None
     spec = load_spec(args.spec)
     base_arg = _base_arg(args, spec)
     from octofuzz.golden.fixed import load_fixed_config
@@ -200,6 +209,7 @@ def run(args) -> int:
     )
     interrupted = False
     rows = []
+    backend = open_backend(cluster) if cluster is not None else None
     try:
         rows = ex.sweep(
             spec,
@@ -212,6 +222,7 @@ def run(args) -> int:
             screen=screen,
             prune=budget is not None,
             progress=ProgressBar("errors" if budget else "sweep"),
+            backend=backend,
         )
     except KeyboardInterrupt:
         interrupted = True
@@ -221,6 +232,9 @@ def run(args) -> int:
             "(run the same command again to resume)",
             file=sys.stderr,
         )
+    finally:
+        if backend is not None:
+            backend.close()
     table = ex.format_table(rows, names)
     write_text_atomic(
         out / "sweep.md",
