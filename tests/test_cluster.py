@@ -208,6 +208,20 @@ def test_tcp_cluster_finds_a_planted_lsb_in_its_shard(cluster, tmp_path):
     assert [(e["start"], e["stop"], e["mismatches"]) for e in bad] == [(36864, 40960, 1)]
 
 
+def test_explore_sweep_on_the_tcp_cluster_matches_the_serial_sweep(cluster, tmp_path):
+    from octofuzz.explore import sweep as ex
+
+    spec = load_spec("paper")
+    base, _ = ex.load_base_doc("paper-q")
+    combos = ex.combinations([ex.Axis("input.width", (8, 9, 10))])
+    serial = ex.sweep(spec, base, combos, csv_path=tmp_path / "serial.csv", grid=5)
+    with DaskCluster(cluster) as backend:
+        rows = ex.sweep(spec, base, combos, csv_path=tmp_path / "dask.csv", grid=5, backend=backend)
+    assert [r.params for r in rows] == combos
+    assert [r.max_abs for r in rows] == [r.max_abs for r in serial]
+    assert len((tmp_path / "dask.csv").read_text().splitlines()) == 1 + 3
+
+
 @pytest.mark.xdist_group("cosim-q8-wavg")
 def test_killed_worker_run_completes_each_shard_once(tmp_path):
     marker = tmp_path / "killed-tool.pid"

@@ -264,3 +264,51 @@ def test_cli_bad_range_and_cluster(args, message, tmp_path, capsys):
     assert err.startswith("octofuzz: error: " + message), err
     assert len(err.strip().splitlines()) == 1
     assert not ledger.exists()
+
+
+class _OtherCodeBackend:
+    """A backend whose 'worker' reports other golden/ code for every shard."""
+
+    workers = 1
+
+    def map_unordered(self, fn, items):
+        for job in items:
+            yield (
+                job,
+                ShardResult(
+                    job.start,
+                    job.stop,
+                    job.stop - job.start,
+                    0,
+                    1,
+                    0.1,
+                    "elsewhere:7",
+                    code={"golden": "0" * 64, "hw": "h" * 64, "sim": "s" * 64},
+                ),
+            )
+
+
+def test_a_worker_on_other_code_is_refused_and_nothing_is_recorded(tmp_path):
+    from octofuzz.golden.fixed import build_constants, load_fixed_config
+    from octofuzz.golden.spec_loader import load_spec
+    from octofuzz.sim import shards as sh
+
+    spec = load_spec("paper")
+    config = load_fixed_config(CFG, spec)
+    c = build_constants(spec, config)
+    header = sh.ledger_header(
+        c,
+        spec_name="paper",
+        config_name=config.name,
+        size=4096,
+        plant_lsb=False,
+        plant_at=None,
+        idle_pct=0,
+        backpressure_pct=0,
+        seed=0,
+    )
+    led = Ledger.open(tmp_path / "l.jsonl", header)
+    with pytest.raises(UserError, match=r"worker elsewhere:7 runs other golden/ code \(000000"):
+        sh.run_sharded(c, backend=_OtherCodeBackend(), ledger=led, lo=0, hi=65536)
+    assert led.done() == []
+    assert len((tmp_path / "l.jsonl").read_text().splitlines()) == 1
