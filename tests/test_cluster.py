@@ -14,6 +14,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -24,7 +25,8 @@ from octofuzz.golden.spec_loader import load_spec
 from octofuzz.sim import shards as sh
 from octofuzz.sim.backends import DaskCluster, LocalPool
 
-pytestmark = pytest.mark.sim
+# one xdist worker runs them all, one after another: one Dask cluster, no two pools at once
+pytestmark = [pytest.mark.sim, pytest.mark.xdist_group("cluster")]
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "golden" / "configs"
@@ -130,6 +132,31 @@ def _octofuzz(*args, env=None):
     )
 
 
+#: most seconds one run on the cluster may take here (it takes seconds; a hang fails the test
+#: and the fixture's teardown stops the cluster, which ends the client's wait)
+RUN_S = 300
+
+
+def _bounded(fn):
+    """``fn()`` in a thread, failing the test if it has not returned within RUN_S."""
+    out: dict = {}
+
+    def target():
+        try:
+            out["value"] = fn()
+        except BaseException as exc:  # re-raised in the test
+            out["error"] = exc
+
+    t = threading.Thread(target=target, daemon=True)
+    t.start()
+    t.join(RUN_S)
+    if t.is_alive():
+        pytest.fail(f"the cluster run did not end within {RUN_S} s")
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
+
+
 def _ledger_entries(path: Path) -> list[dict]:
     lines = path.read_text().splitlines()
     return [json.loads(x) for x in lines[1:]]
@@ -145,7 +172,6 @@ def _covers_once(entries, total: int) -> bool:
     return at == total
 
 
-@pytest.mark.xdist_group("cosim-q8")
 def test_tcp_cluster_exhaustive_8bit_no_mismatch(cluster, tmp_path):
     ledger = tmp_path / "q8.shards.jsonl"
     out = _octofuzz(
@@ -172,7 +198,6 @@ def test_tcp_cluster_exhaustive_8bit_no_mismatch(cluster, tmp_path):
     assert all(e["mismatches"] == 0 for e in entries)
 
 
-@pytest.mark.xdist_group("cosim-q8-wavg")
 def test_tcp_cluster_finds_a_planted_lsb_in_its_shard(cluster, tmp_path):
     spec, config, c = _constants("paper-q8-wavg")
     plant = 40_000
@@ -189,16 +214,18 @@ def test_tcp_cluster_finds_a_planted_lsb_in_its_shard(cluster, tmp_path):
     )
     ledger = sh.Ledger.open(tmp_path / "planted.jsonl", header)
     with DaskCluster(cluster) as backend:
-        run = sh.run_sharded(
-            c,
-            backend=backend,
-            ledger=ledger,
-            lo=0,
-            hi=65536,
-            plant_at=plant,
-            idle_pct=20,
-            backpressure_pct=30,
-            seed=5,
+        run = _bounded(
+            lambda: sh.run_sharded(
+                c,
+                backend=backend,
+                ledger=ledger,
+                lo=0,
+                hi=65536,
+                plant_at=plant,
+                idle_pct=20,
+                backpressure_pct=30,
+                seed=5,
+            )
         )
     assert run.count == 65536 and run.mismatches == 1
     # pair 40000 = digits (156, 64) from the minimum raw word -128 of each sQ5.2 input: (28, -64)
@@ -216,13 +243,16 @@ def test_explore_sweep_on_the_tcp_cluster_matches_the_serial_sweep(cluster, tmp_
     combos = ex.combinations([ex.Axis("input.width", (8, 9, 10))])
     serial = ex.sweep(spec, base, combos, csv_path=tmp_path / "serial.csv", grid=5)
     with DaskCluster(cluster) as backend:
-        rows = ex.sweep(spec, base, combos, csv_path=tmp_path / "dask.csv", grid=5, backend=backend)
+        rows = _bounded(
+            lambda: ex.sweep(
+                spec, base, combos, csv_path=tmp_path / "dask.csv", grid=5, backend=backend
+            )
+        )
     assert [r.params for r in rows] == combos
     assert [r.max_abs for r in rows] == [r.max_abs for r in serial]
     assert len((tmp_path / "dask.csv").read_text().splitlines()) == 1 + 3
 
 
-@pytest.mark.xdist_group("cosim-q8-wavg")
 def test_killed_worker_run_completes_each_shard_once(tmp_path):
     marker = tmp_path / "killed-tool.pid"
     env = {"OCTOFUZZ_TEST_KILL_MARKER": str(marker), "OCTOFUZZ_TEST_KILL_START": str(5 * 4096)}
@@ -243,13 +273,15 @@ def test_killed_worker_run_completes_each_shard_once(tmp_path):
     ledger = sh.Ledger.open(tmp_path / "kill.jsonl", header)
     with dask_cluster(tmp_path / "dask", env=env) as (address, workers):
         with DaskCluster(address) as backend:
-            run = sh.run_sharded(
-                c,
-                backend=backend,
-                ledger=ledger,
-                lo=0,
-                hi=65536,
-                task=cluster_tasks.check_shard_killing_once,
+            run = _bounded(
+                lambda: sh.run_sharded(
+                    c,
+                    backend=backend,
+                    ledger=ledger,
+                    lo=0,
+                    hi=65536,
+                    task=cluster_tasks.check_shard_killing_once,
+                )
             )
         dead = [w for w in workers if w.poll() is not None]
         assert len(dead) == 1, "exactly one worker was killed"
@@ -265,13 +297,7 @@ def test_killed_worker_run_completes_each_shard_once(tmp_path):
     assert len({e["worker"] for e in entries}) <= 2
 
 
-@pytest.mark.parametrize(
-    "config",
-    [
-        pytest.param("paper-q8", marks=pytest.mark.xdist_group("cosim-q8")),
-        pytest.param("paper-q8-wavg", marks=pytest.mark.xdist_group("cosim-q8-wavg")),
-    ],
-)
+@pytest.mark.parametrize("config", ["paper-q8", "paper-q8-wavg"])
 def test_local2_exhaustive_8bit(config, tmp_path):
     ledger = tmp_path / "l.jsonl"
     args = ["cosim", "--spec", "paper", "--fixed", str(CONFIGS / f"{config}.toml")]
@@ -288,7 +314,6 @@ def test_local2_exhaustive_8bit(config, tmp_path):
     assert len(_ledger_entries(ledger)) == 16
 
 
-@pytest.mark.xdist_group("cosim-q8-wavg")
 def test_interrupted_run_started_again_checks_only_the_missing_shards(tmp_path):
     spec, config, c = _constants("paper-q8-wavg")
     header = sh.ledger_header(
