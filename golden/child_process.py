@@ -96,14 +96,18 @@ def kill_all() -> None:
         kill_group(proc)
 
 
-def install_sigterm_handler() -> None:
-    """On SIGTERM: kill the registered groups, then exit (status 143), for pool workers."""
+def install_sigterm_handler(*, also_sigint: bool = False) -> None:
+    """On SIGTERM (and SIGINT if ``also_sigint``): kill the registered groups, then exit
+    (status 128 + the signal), for pool workers: a Ctrl-C stops their harness runs at once
+    instead of letting them stream the rest of their shard."""
 
     def handler(signum, frame):
         kill_all()
         os._exit(128 + signum)
 
     signal.signal(signal.SIGTERM, handler)
+    if also_sigint:
+        signal.signal(signal.SIGINT, handler)
 
 
 def run(cmd, *, input=None, timeout=None, check=False, **kwargs) -> subprocess.CompletedProcess:

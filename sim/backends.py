@@ -106,7 +106,7 @@ class Backend:
 
 
 def _worker_init() -> None:
-    child_process.install_sigterm_handler()
+    child_process.install_sigterm_handler(also_sigint=True)
 
 
 class LocalPool(Backend):
