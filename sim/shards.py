@@ -262,9 +262,15 @@ class Ledger:
         path = Path(path)
         if path.exists() and not path.is_file():
             raise UserError(f"--ledger {path}: is not a regular file")
-        lock = _lock(path)
+        try:
+            lock = _lock(path)
+        except OSError as exc:
+            raise UserError(f"--ledger {path}: cannot write: {exc.strerror or exc}") from None
         try:
             return cls._open(path, header, fresh, lock)
+        except OSError as exc:
+            lock.close()
+            raise UserError(f"--ledger {path}: cannot write: {exc.strerror or exc}") from None
         except BaseException:
             lock.close()
             raise

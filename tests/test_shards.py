@@ -312,3 +312,10 @@ def test_a_worker_on_other_code_is_refused_and_nothing_is_recorded(tmp_path):
         sh.run_sharded(c, backend=_OtherCodeBackend(), ledger=led, lo=0, hi=65536)
     assert led.done() == []
     assert len((tmp_path / "l.jsonl").read_text().splitlines()) == 1
+
+
+def test_ledger_under_a_file_is_one_line_not_a_traceback(tmp_path):
+    (tmp_path / "plain").write_text("x\n")
+    with pytest.raises(UserError, match=r"--ledger .*plain/l.jsonl: cannot write: "):
+        Ledger.open(tmp_path / "plain" / "l.jsonl", _header())
+    assert (tmp_path / "plain").read_text() == "x\n"

@@ -301,7 +301,13 @@ def register(tree) -> None:
         "--fresh", action="store_true", help="discard the ledger's shards instead of resuming"
     )
     p.add_argument("--seed", type=SEED, default=0, help="seed of the random vectors (default 0)")
-    p.add_argument("--jobs", type=JOBS, default=None, help="harness processes (default 2)")
+    p.add_argument(
+        "--jobs",
+        type=JOBS,
+        default=None,
+        help="harness processes; for --exhaustive / --range the local workers when no "
+        "--cluster is given (default 2)",
+    )
     percent = integer(0, 95, what="percentage")
     p.add_argument("--idle", type=percent, default=0, help="%% of cycles the source idles")
     p.add_argument("--backpressure", type=percent, default=0, help="%% of cycles the sink stalls")
