@@ -38,10 +38,10 @@ def test_majority_is_strict():
     assert ternary_value(np.array([1.0, 1.0, 0.5, 0.5])) == 0
     assert ternary_value(np.array([1.0, 1.0, 1.0, 0.5])) == 1
     assert ternary_value(np.array([0.0, 0.0, 0.0, 0.5])) == -1
-    # thresholds: 0.25 counts black, 0.71 counts white (inclusive)
+    # thresholds: 0.25 counts black, 0.72 counts white (inclusive)
     assert ternary_value(np.array([0.25, 0.25, 0.9])) == -1
-    assert ternary_value(np.array([0.71, 0.71, 0.1])) == 1
-    assert ternary_value(np.array([0.70, 0.70, 0.1])) == 0
+    assert ternary_value(np.array([0.72, 0.72, 0.1])) == 1
+    assert ternary_value(np.array([0.71, 0.71, 0.1])) == 0
     assert ternary_value(np.array([])) == 0
 
 

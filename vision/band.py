@@ -190,7 +190,14 @@ def band_lighting(
     weighted by its distance to them: the lag ``L`` (at most ``illum_max_lag`` of the
     width) is the one that best correlates the two sides' log light, or 0 if that
     correlation is below ``illum_min_corr`` (not one shadow: the same column of both);
-    without it the two sides are averaged column by column.
+    without it the two sides are read in the same column.
+
+    The two readings are combined by ``illum_combine``: "max" (the band is in shadow
+    only where *both* sides are: a shadow crossing the band darkens both, a dark patch
+    of one side's texture, a blotch of the pavement or an object, only one), or "mean"
+    (weighted by the row's distance to each side). A shadow edge running along the kerb
+    darkens one side and the band evenly along x, which the local normalisation of
+    :func:`~octofuzz.vision.segment.normalise_band` absorbs.
     """
     h, w = gray.shape
     x = np.arange(w)
@@ -224,7 +231,7 @@ def band_lighting(
         return one, np.zeros(w)
     glare = np.mean(glares, axis=0)
     if len(gains) == 1 or not params.illum_align or rows is None:
-        gain = np.mean(list(gains.values()), axis=0)
+        gain = _combine(list(gains.values()), params.illum_combine)
         return (gain if rows is None else np.broadcast_to(gain, (len(rows), w)).copy()), glare
     top, bot = gains[-1.0], gains[1.0]
     lag, corr = _shadow_lag(top, bot, int(params.illum_max_lag * w))
@@ -236,8 +243,22 @@ def band_lighting(
     wb = np.clip((r + t_mid) / (2 * t_mid), 0.0, 1.0)  # weight of the bottom side
     xt = x[None, :] + lag * wb  # where the top line sees the light of (x, r)
     xb = x[None, :] - lag * (1 - wb)
-    gain = (1 - wb) * np.interp(xt, x, top) + wb * np.interp(xb, x, bot)
-    return gain, glare
+    g_top, g_bot = np.interp(xt, x, top), np.interp(xb, x, bot)
+    if params.illum_combine == "max":
+        return np.maximum(g_top, g_bot), glare
+    return _combine([g_top, g_bot], params.illum_combine, wb), glare
+
+
+def _combine(gains: list, how: str, w_bottom=None) -> np.ndarray:
+    """The light of the two sides (top first) combined: "max", or "mean" (weights
+    ``1 - w_bottom`` and ``w_bottom``; equal without them)."""
+    if how == "max":
+        return np.max(gains, axis=0)
+    if how != "mean":
+        raise ValueError(f"illum_combine {how!r}: must be 'max' or 'mean'")
+    if w_bottom is None or len(gains) == 1:
+        return np.mean(gains, axis=0)
+    return (1 - w_bottom) * gains[0] + w_bottom * gains[1]
 
 
 def _shadow_lag(top: np.ndarray, bot: np.ndarray, max_lag: int) -> tuple[int, float]:

@@ -93,8 +93,10 @@ class VisionParams:
         lag (at most ``illum_max_lag`` [0.2] of the width) that best correlates the
         light read above and below the band, if that correlation reaches
         ``illum_min_corr`` [0.7] (else 0), shifts the two readings for each band row
-        in proportion to its distance from them, which weights them (without
-        ``illum_align`` they are averaged per column); glare, the
+        in proportion to its distance from them (without ``illum_align`` both are read
+        in the same column); ``illum_combine`` ["max"]: the band's light is the larger
+        of the two readings (in shadow only where both sides are: one side's dark
+        texture is not a shadow), or "mean" (weighted by the row's distance); glare, the
         excess of that median over its running median across ``glare_window_frac``
         [0.5] of the width minus ``glare_tolerance`` [0.03], is subtracted first
         (``glare_correct`` [True]) except from saturated pixels (>= ``saturated``
@@ -102,7 +104,7 @@ class VisionParams:
         intensities are normalised to [0, 1] between the local black and white
         levels (``norm_percentiles`` [(3, 97)] over ``norm_window_blocks`` [4]
         block widths of band); a pixel is black if <= ``black_max`` [0.25], white
-        if >= ``white_min`` [0.71], grey in between; a block is 1 / -1 when more
+        if >= ``white_min`` [0.72], grey in between; a block is 1 / -1 when more
         than ``majority`` [0.5] of its pixels are white / black, else 0.
         ``block_margin`` [0.12]: share of the block width trimmed on each side
         (blurred limits). ``min_contrast`` [0.12]: a local white-black span below
@@ -152,6 +154,7 @@ class VisionParams:
     illum_align: bool = True
     illum_max_lag: float = 0.2
     illum_min_corr: float = 0.7
+    illum_combine: str = "max"
     glare_correct: bool = True
     glare_window_frac: float = 0.5
     glare_tolerance: float = 0.03
@@ -159,7 +162,7 @@ class VisionParams:
     norm_percentiles: tuple[float, float] = (3.0, 97.0)
     norm_window_blocks: float = 4.0
     black_max: float = 0.25
-    white_min: float = 0.71
+    white_min: float = 0.72
     majority: float = 0.5
     block_margin: float = 0.12
     min_contrast: float = 0.12
