@@ -107,3 +107,35 @@ def test_documented_defaults_are_the_defaults():
                 if isinstance(default, float)
                 else (value == default)
             ), name
+
+
+def _perspective_profile(seed: int, weak: tuple[int, int]):
+    """Limits whose gaps shrink by 8 % per block (perspective), two of them weak (a worn
+    block's: bare concrete against its neighbours), on a noisy background."""
+    n = 640
+    x = np.arange(n)
+    edges, e, g = [], 60.0, 100.0
+    while e < n - 5:
+        edges.append(e)
+        e, g = e + g, g * 0.92
+    rng = np.random.default_rng(seed)
+    profile = 0.2 + 0.05 * np.convolve(rng.standard_normal(n), np.ones(9) / 3, mode="same")
+    for k, e in enumerate(edges):
+        profile += (0.05 if k in weak else 1.0) * np.exp(-0.5 * ((x - e) / 3.0) ** 2)
+    return np.array(edges), profile
+
+
+@pytest.mark.parametrize("seed", [2, 7, 15])
+def test_weak_limits_of_a_worn_block_are_kept_under_perspective(seed):
+    edges, profile = _perspective_profile(seed, (5, 6))
+    limits, _ = find_limits(profile, DEFAULT_PARAMS)
+    inner = np.array(limits[1:-1])
+    assert len(inner) == len(edges)
+    assert np.abs(inner - edges).max() <= 3
+    # without the cost on gap changes the chain trades the two weak limits for one
+    # between them, at no edge (gaps at the 1.2 bound: two blocks merged)
+    hard, _ = find_limits(profile, DEFAULT_PARAMS.with_(gap_change_cost=0.0))
+    hard = np.array(hard)
+    assert not np.any(np.abs(hard[:, None] - edges[[5, 6]][None, :]) <= 3)
+    between = hard[(hard > edges[4] + 3) & (hard < edges[7] - 3)]
+    assert len(between) == 1

@@ -81,8 +81,10 @@ class VisionParams:
         limits are the chain of columns with the most edge evidence whose gaps lie
         between ``min_block_frac`` [0.04] and ``max_block_frac`` [0.30] of the image
         width and change by at most a factor ``gap_ratio`` [1.2] from one block to
-        the next; a border segment narrower than ``edge_block_min`` [0.3] of its
-        neighbour is dropped.
+        the next, each change costing ``gap_change_cost`` [0.1] x (its log ratio over
+        log ``gap_ratio``) to the power ``gap_change_power`` [2.0] (perspective changes
+        the gap slowly and steadily; small changes are nearly free); a border segment
+        narrower than ``edge_block_min`` [0.3] of its neighbour is dropped.
     Classification (Figure 8)
         the band is first divided by the relative light falling on it (shadows),
         read from the surfaces between ``illum_near`` [1.4] and ``illum_far`` [2.2]
@@ -143,6 +145,8 @@ class VisionParams:
     min_block_frac: float = 0.04
     max_block_frac: float = 0.30
     gap_ratio: float = 1.2
+    gap_change_cost: float = 0.1
+    gap_change_power: float = 2.0
     limit_baseline_pct: float = 65.0
     limit_cost: float = 0.1
     edge_block_min: float = 0.3

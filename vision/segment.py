@@ -49,7 +49,11 @@ def find_limits(
     (perspective makes the blocks shrink slowly, never jump): a dynamic programme over
     (column, gap) with gaps on a geometric grid. Hand-written: neither OpenCV nor
     scipy (``find_peaks`` only bounds a fixed minimum distance) finds a chain of peaks
-    whose spacing may drift but not jump. Border segments narrower than
+    whose spacing may drift but not jump. Each change of gap costs ``gap_change_cost``
+    x (its log ratio / log ``gap_ratio``) ^ ``gap_change_power``: without it, two weak
+    limits (a worn block's: bare concrete against its neighbours) can be traded for one
+    limit where there is no edge, the gaps growing then shrinking at the hard bound (two
+    blocks merged), which a regular chain would not pay. Border segments narrower than
     ``edge_block_min`` of their neighbour are dropped.
     """
     n = len(profile)
@@ -65,6 +69,9 @@ def find_limits(
     reach = max(1, int(round(np.log(params.gap_ratio) / np.log(r))))
     # window of compatible previous gaps for each gap bin: (n_g, 2*reach+1), clipped
     win = np.clip(np.arange(n_g)[:, None] + np.arange(-reach, reach + 1)[None, :], 0, n_g - 1)
+    # a soft cost on every change of gap: perspective changes it slowly and steadily
+    steps = np.abs(np.arange(-reach, reach + 1)) / reach
+    change_cost = params.gap_change_cost * steps**params.gap_change_power
     neg = -1e18
     score = np.full((n, n_g), neg)
     back_pos = np.full((n, n_g), -1, dtype=np.int64)
@@ -77,7 +84,7 @@ def find_limits(
         row = score[i]
         if row.max() <= neg / 2:
             continue
-        cand = row[win]  # (n_g, 2*reach+1)
+        cand = row[win] - change_cost[None, :]  # (n_g, 2*reach+1)
         best_j = cand.argmax(axis=1)
         best = cand[np.arange(n_g), best_j]
         nxt = i + gi
