@@ -73,6 +73,12 @@ def test_decisions_follow_figure10():
     decisions, _ = decide_blocks([-1, 1, 0, 1, -1])
     assert [d.action for d in decisions] == ["keep", "keep", "paint_black", "keep", "keep"]
     assert decisions[2].triple == 1
+    # the triple centred on the erased block, [1, 0, -1], oscillates: the one ending at it,
+    # [-1, 1, 0], converged and decides (before: "keep", no decision)
+    decisions, triples = decide_blocks([-1, 1, 0, -1, 1])
+    assert triples[1].vector == (1, 0, -1) and not triples[1].converged
+    assert triples[0].converged and triples[0].state == (-1, 1, -1)
+    assert decisions[2].triple == 0 and decisions[2].action == "paint_black"
     # fewer than three blocks: no triple, keep everything
     decisions, triples = decide_blocks([1, 0])
     assert triples == [] and [d.action for d in decisions] == ["keep", "keep"]

@@ -5,7 +5,10 @@ Every run of three consecutive blocks (a triple) is recalled by the network
 (``octofuzz.golden.hopfield.recall``). A block belongs to up to three triples; its
 decision comes from one of them: the one with the fewest vague (0) entries,
 ties broken in favour of the triple centred on the block, then the one ending
-at it, then the one starting at it.
+at it, then the one starting at it; a triple whose recall did not converge (an
+inconsistent reading such as [1, 0, -1], one neighbour misread, makes the
+synchronous network oscillate) gives no decision, so the first one in that order
+that converged decides, if any.
 The block is repainted (``paint_white`` / ``paint_black``) when that recall
 converged to a state that differs from the input at the block's position,
 otherwise kept. With fewer than three blocks there is no triple: every block
@@ -69,7 +72,8 @@ def decide_blocks(
         if not starts:
             decisions.append(BlockDecision("keep", 0, None))
             continue
-        best = min(starts, key=lambda s: (triples[s].vector.count(0), starts.index(s)))
+        order = sorted(starts, key=lambda s: (triples[s].vector.count(0), starts.index(s)))
+        best = next((s for s in order if triples[s].converged), order[0])
         colour = repaints[best].get(j - best)
         action = "keep" if colour is None else f"paint_{colour}"
         decisions.append(BlockDecision(action, triples[best].iterations, best))
