@@ -38,10 +38,10 @@ def test_majority_is_strict():
     assert ternary_value(np.array([1.0, 1.0, 0.5, 0.5])) == 0
     assert ternary_value(np.array([1.0, 1.0, 1.0, 0.5])) == 1
     assert ternary_value(np.array([0.0, 0.0, 0.0, 0.5])) == -1
-    # thresholds: 0.25 counts black, 0.71 counts white (inclusive)
+    # thresholds: 0.25 counts black, 0.72 counts white (inclusive)
     assert ternary_value(np.array([0.25, 0.25, 0.9])) == -1
-    assert ternary_value(np.array([0.71, 0.71, 0.1])) == 1
-    assert ternary_value(np.array([0.70, 0.70, 0.1])) == 0
+    assert ternary_value(np.array([0.72, 0.72, 0.1])) == 1
+    assert ternary_value(np.array([0.71, 0.71, 0.1])) == 0
     assert ternary_value(np.array([])) == 0
 
 
@@ -73,6 +73,12 @@ def test_decisions_follow_figure10():
     decisions, _ = decide_blocks([-1, 1, 0, 1, -1])
     assert [d.action for d in decisions] == ["keep", "keep", "paint_black", "keep", "keep"]
     assert decisions[2].triple == 1
+    # the triple centred on the erased block, [1, 0, -1], oscillates: the one ending at it,
+    # [-1, 1, 0], converged and decides (before: "keep", no decision)
+    decisions, triples = decide_blocks([-1, 1, 0, -1, 1])
+    assert triples[1].vector == (1, 0, -1) and not triples[1].converged
+    assert triples[0].converged and triples[0].state == (-1, 1, -1)
+    assert decisions[2].triple == 0 and decisions[2].action == "paint_black"
     # fewer than three blocks: no triple, keep everything
     decisions, triples = decide_blocks([1, 0])
     assert triples == [] and [d.action for d in decisions] == ["keep", "keep"]
@@ -107,3 +113,35 @@ def test_documented_defaults_are_the_defaults():
                 if isinstance(default, float)
                 else (value == default)
             ), name
+
+
+def _perspective_profile(seed: int, weak: tuple[int, int]):
+    """Limits whose gaps shrink by 8 % per block (perspective), two of them weak (a worn
+    block's: bare concrete against its neighbours), on a noisy background."""
+    n = 640
+    x = np.arange(n)
+    edges, e, g = [], 60.0, 100.0
+    while e < n - 5:
+        edges.append(e)
+        e, g = e + g, g * 0.92
+    rng = np.random.default_rng(seed)
+    profile = 0.2 + 0.05 * np.convolve(rng.standard_normal(n), np.ones(9) / 3, mode="same")
+    for k, e in enumerate(edges):
+        profile += (0.05 if k in weak else 1.0) * np.exp(-0.5 * ((x - e) / 3.0) ** 2)
+    return np.array(edges), profile
+
+
+@pytest.mark.parametrize("seed", [2, 7, 15])
+def test_weak_limits_of_a_worn_block_are_kept_under_perspective(seed):
+    edges, profile = _perspective_profile(seed, (5, 6))
+    limits, _ = find_limits(profile, DEFAULT_PARAMS)
+    inner = np.array(limits[1:-1])
+    assert len(inner) == len(edges)
+    assert np.abs(inner - edges).max() <= 3
+    # without the cost on gap changes the chain trades the two weak limits for one
+    # between them, at no edge (gaps at the 1.2 bound: two blocks merged)
+    hard, _ = find_limits(profile, DEFAULT_PARAMS.with_(gap_change_cost=0.0))
+    hard = np.array(hard)
+    assert not np.any(np.abs(hard[:, None] - edges[[5, 6]][None, :]) <= 3)
+    between = hard[(hard > edges[4] + 3) & (hard < edges[7] - 3)]
+    assert len(between) == 1
