@@ -50,7 +50,7 @@ def test_lint_uses_the_same_environment(tmp_path, monkeypatch):
         seen["cmd"], seen["env"] = cmd, kwargs.get("env")
         return real_run(cmd, **kwargs)
 
-    monkeypatch.setattr(checks.subprocess, "run", spy)
+    monkeypatch.setattr(checks.child_process, "run", spy)
     sv = tmp_path / "ok.sv"
     sv.write_text("module ok(input logic a, output logic b);\n  assign b = a;\nendmodule\n")
     checks.verilator_lint(sv)
