@@ -114,21 +114,7 @@ def run(args) -> int:
         index = rep.first[0].index if rep.first else -1
         if index >= 0:
             a, b = window_rows(run_.total, index)
-            cap = capture(
-                run_.dut,
-                run_.model,
-                run_.rows(a, b),
-                start=a,
-                out_dir=args.waves_out,
-                what="mismatch",
-            )
-            where = (
-                f"#{cap.first_fail} at {cap.fail_time_ns} ns"
-                if cap.first_fail is not None
-                else "not reproduced"
-            )
-            print(f"waves        {cap.vcd} (vectors #{a}..#{b - 1}; first mismatch {where})")
-            print(f"golden       {cap.csv}")
+            _mismatch_waves(run_.dut, run_.model, run_.rows(a, b), a, b, args.waves_out)
         return 1
     return 0
 
@@ -226,29 +212,31 @@ def _run_sharded(args) -> int:
         print("  " + m["text"])
     if run_.first:
         from octofuzz.sim.fuzzy_cosim import planted_constants, prepare_fuzzy_dut
-        from octofuzz.sim.waves import capture, window_rows
+        from octofuzz.sim.waves import window_rows
 
         index = run_.first[0]["index"]
         model = FixedModel(planted_constants(c) if args.plant_lsb else c)
         if args.plant_lsb_at is not None:
             model = sh.planted_at(model, c.input_formats, args.plant_lsb_at)
         a, b = window_rows(total, index)
-        cap = capture(
-            prepare_fuzzy_dut(c),
-            model,
-            np.asarray(sh.exhaustive_rows(c.input_formats, a, b)),
-            start=a,
-            out_dir=args.waves_out,
-            what="mismatch",
-        )
-        where = (
-            f"#{cap.first_fail} at {cap.fail_time_ns} ns"
-            if cap.first_fail is not None
-            else "not reproduced"
-        )
-        print(f"waves        {cap.vcd} (vectors #{a}..#{b - 1}; first mismatch {where})")
-        print(f"golden       {cap.csv}")
+        rows = np.asarray(sh.exhaustive_rows(c.input_formats, a, b))
+        _mismatch_waves(prepare_fuzzy_dut(c), model, rows, a, b, args.waves_out)
     return 1
+
+
+def _mismatch_waves(dut, model, rows, a: int, b: int, out_dir) -> None:
+    """Trace run indices ``[a, b)`` (``rows``) around a mismatch and print where the VCD and
+    the CSV are (both the sampled and the sharded path)."""
+    from octofuzz.sim.waves import capture
+
+    cap = capture(dut, model, rows, start=a, out_dir=out_dir, what="mismatch")
+    where = (
+        f"#{cap.first_fail} at {cap.fail_time_ns} ns"
+        if cap.first_fail is not None
+        else "not reproduced"
+    )
+    print(f"waves        {cap.vcd} (vectors #{a}..#{b - 1}; first mismatch {where})")
+    print(f"golden       {cap.csv}")
 
 
 def register(tree) -> None:
