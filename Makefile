@@ -15,7 +15,7 @@ MEXHAT   ?= 640x360
 CORES    := --spec $(SPEC) $(addprefix --fixed ,$(FIXED)) $(addprefix --hopfield ,$(HOPFIELD)) \
             $(addprefix --mexhat ,$(MEXHAT))
 
-.PHONY: all venv test test-fast formal lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive cosim-mexhat pynq-venv clean
+.PHONY: all venv test test-fast formal lint rtl synth vectors report report-closed-loop report-vision bench verify-exhaustive verify-matrix cosim-mexhat pynq-venv clean
 
 all: test
 
@@ -86,6 +86,13 @@ CLUSTER ?= local:2
 verify-exhaustive: $(STAMP)
 	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q.toml --exhaustive --cluster $(CLUSTER)
 	$(OCTO) cosim --spec paper --fixed golden/configs/paper-q-wavg.toml --exhaustive --cluster $(CLUSTER)
+
+## make verify-matrix: every operator combination (140 small cores: AND x implication x
+## aggregation x defuzzifier, OR / NOT / weights, wavg, Sugeno; 8-bit exhaustive and 12-bit
+## random) spec -> fixed -> RTL -> cosim, a planted one-LSB constant caught in each; the
+## short set of 18 runs in make test (tests/test_fuzzy_matrix.py)
+verify-matrix: $(STAMP)
+	$(BIN)/python -m octofuzz.sim.fuzzy_matrix --jobs 2 --out build/matrix
 
 ## make pynq-venv: build/pynq-venv for tests/test_driver_pynq.py (pynq 4.0 needs numpy < 2)
 pynq-venv: build/pynq-venv/.installed-stamp
