@@ -314,7 +314,7 @@ def variant_doc(base: dict, spec: FisSpec, assignment: dict) -> dict:
     for op in _ROUNDING_OPS:
         if f"rounding.{op}" in a:
             rounding[op] = a[f"rounding.{op}"]
-    if arch == "wavg":
+    if arch != "centroid":
         if "samples" in a or "lanes" in a:
             raise ConfigError("samples/lanes apply to architecture 'centroid' only")
         doc.pop("centroid", None)
