@@ -324,25 +324,29 @@ def test_forgiving_reader(tmp_path):
     assert spec_to_mapping(_spec(text)) == spec_to_mapping(spec)
 
 
-# ----------------------------------------------------- the fixed path refuses by name
+# ------------------------------------------- the fixed path builds OR / NOT / weights
 
 
 @pytest.mark.parametrize(
-    ("change", "message"),
-    [
-        ({"negated": (True, False)}, "spec rule 1 (rules.rows[0]) has NOT on input 'dtheta'"),
-        ({"weight": 0.5}, "spec rule 1 (rules.rows[0]) has weight 0.5"),
-        ({"connective": "or"}, "spec rule 1 (rules.rows[0]) has an OR (max) of 2 antecedents"),
-    ],
+    "change",
+    [{"negated": (True, False)}, {"weight": 0.5}, {"connective": "or"}],
 )
-def test_fixed_config_names_what_it_cannot_build(change, message):
+def test_fixed_config_builds_or_not_and_weights(change):
+    """Since issue 17 the fixed path builds them (docs/fixed-point.md steps 3c-3e): the
+    changed rule 1 gives other strengths than the plain paper rule somewhere."""
     import dataclasses
+
+    from octofuzz.golden.fixed import FixedModel, build_constants
 
     paper = load_spec("paper")
     rules = (dataclasses.replace(paper.rules[0], **change), *paper.rules[1:])
-    with pytest.raises(ConfigError) as info:
-        load_fixed_config("paper-q", dataclasses.replace(paper, rules=rules))
-    assert message in str(info.value) and "float reference only" in str(info.value)
+    changed = dataclasses.replace(paper, rules=rules)
+    x = np.array([[a, b] for a in range(-1920, 1921, 64) for b in range(-1920, 1921, 64)])
+    plain = FixedModel(build_constants(paper, load_fixed_config("paper-q", paper)))
+    other = FixedModel(build_constants(changed, load_fixed_config("paper-q", changed)))
+    w0, w1 = plain.strengths_raw(x), other.strengths_raw(x)
+    assert (w0[:, 0] != w1[:, 0]).any()
+    np.testing.assert_array_equal(w0[:, 1:], w1[:, 1:])
 
 
 def test_fixed_config_refuses_sugeno():
@@ -405,7 +409,7 @@ def test_fis_expressions_other_than_constants_are_refused_quietly(tmp_path, text
     assert f"{path}: line 13: Range:" in str(info.value)
 
 
-def test_a_config_object_does_not_bypass_the_refusal():
+def test_a_config_object_does_not_drop_the_weight():
     """A FixedConfig validated for the plain paper spec, handed (as an object) with the same
     spec name but a weighted rule, must not be built as if the weight were 1."""
     import dataclasses
@@ -418,10 +422,10 @@ def test_a_config_object_does_not_bypass_the_refusal():
     weighted = dataclasses.replace(
         paper, rules=(dataclasses.replace(paper.rules[0], weight=0.5), *paper.rules[1:])
     )
-    for call in (
-        lambda: load_fixed_config(config, weighted),
-        lambda: build_constants(weighted, config),
-        lambda: evaluate_fixed(weighted, config, np.zeros((1, 2))),
-    ):
-        with pytest.raises(ConfigError, match="has weight 0.5: the fixed-point model"):
-            call()
+    assert load_fixed_config(config, weighted) is config
+    c = build_constants(weighted, config)
+    assert c.weight_raw[0] == 128 and (c.weight_raw[1:] == 256).all()  # 0.5 * 2**8
+    x = np.array([[-30.0, -30.0], [-25.0, -28.0]])  # rule 1 (NL, NL) fires alone here
+    ones = evaluate_fixed(paper, config, x)["dW1R"]
+    halves = evaluate_fixed(weighted, config, x)["dW1R"]
+    assert (ones != halves).all()

@@ -36,7 +36,7 @@ MAX_DEGREE_WIDTH = 31
 MAX_DENOMINATOR_BITS = 62
 
 _TOP_KEYS = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid")
-_ROUNDING_KEYS = ("constants", "and_prod", "strength", "implication", "divide")
+_ROUNDING_KEYS = ("constants", "and_prod", "strength", "implication", "divide", "weight")
 
 
 @dataclass(frozen=True)
@@ -48,6 +48,7 @@ class RoundingModes:
     strength: str = "half-up"
     implication: str = "half-up"
     divide: str = "half-up"
+    weight: str = "half-up"  # rule weight product (docs/fixed-point.md step 3e)
 
 
 @dataclass(frozen=True)
@@ -251,6 +252,8 @@ def parse_fixed_config(
 
     if spec.and_method not in ("min", "prod"):
         raise ctx.fail("fixed.architecture", f"spec and = {spec.and_method!r} is not supported")
+    if spec.or_method not in ("max", "probor"):
+        raise ctx.fail("fixed.architecture", f"spec or = {spec.or_method!r} is not supported")
     refuse_float_only(spec, label)
     samples = lanes = 0
     if arch == "centroid":
@@ -313,8 +316,7 @@ def parse_fixed_config(
 
 def refuse_float_only(spec: FisSpec, label: str) -> None:
     """Refuse, naming the exact feature, what only the float reference evaluates so far:
-    Sugeno systems, NOT, rule weights, OR rules over several antecedents, inputs without
-    sets (``ConfigError`` ``LABEL: fixed.architecture: reason``)."""
+    Sugeno systems, inputs without sets (``ConfigError`` ``LABEL: fixed.architecture: reason``)."""
     ctx = _Ctx(label)
     if spec.is_sugeno:
         raise ctx.fail(
@@ -329,23 +331,7 @@ def refuse_float_only(spec: FisSpec, label: str) -> None:
                 f"spec input {var.name!r} has no fuzzy sets: the fixed-point model needs "
                 "at least one per input (float reference only)",
             )
-    for r, rule in enumerate(spec.rules):
-        if rule.is_plain:
-            continue
-        where = f"spec rule {r + 1} (rules.rows[{r}])"
-        negated = [spec.inputs[i].name for i, neg in enumerate(rule.negated) if neg]
-        if negated:
-            what = f"NOT on input {negated[0]!r}"
-        elif rule.weight != 1.0:
-            what = f"weight {rule.weight:g}"
-        else:
-            used = sum(a is not None for a in rule.antecedents)
-            what = f"an OR ({spec.or_method}) of {used} antecedents"
-        raise ctx.fail(
-            "fixed.architecture",
-            f"{where} has {what}: the fixed-point model and RTL build AND rules of weight 1 "
-            "without NOT only (float reference only)",
-        )
+    # OR rules (max / probor), NOT and rule weights are built since issue 17 (steps 3c-3e)
 
 
 def load_fixed_config(path_or_name: str | Path | FixedConfig, spec: FisSpec) -> FixedConfig:

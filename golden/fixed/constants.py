@@ -72,6 +72,17 @@ class FixedConstants:
     denominator_bits: int
     numerator_bound: tuple[int, ...]
     denominator_bound: int
+    # rule front end beyond plain AND (steps 3c-3e): per rule NOT flags, OR, weight
+    or_method: str
+    negated: np.ndarray  # bool (n_rules, n_inputs); only where the antecedent is a set
+    rule_or: np.ndarray  # bool (n_rules,): an OR over >= 2 antecedents
+    weight_raw: np.ndarray  # int64 (n_rules,): the weight in the membership format
+
+    @property
+    def plain_rules(self) -> bool:
+        """No NOT, no OR, every weight 1.0: the paper's front end (steps 3a / 3b, 4)."""
+        one = self.one_membership
+        return not (self.negated.any() or self.rule_or.any() or (self.weight_raw != one).any())
 
     @property
     def n_rules(self) -> int:
@@ -146,6 +157,31 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
         [[-1 if c is None else c for c in r.consequents] for r in spec.rules], dtype=np.int64
     ).reshape(len(spec.rules), len(spec.outputs))
 
+    negated = np.array(
+        [
+            [bool(n) and a is not None for a, n in zip(r.antecedents, r.negated, strict=True)]
+            for r in spec.rules
+        ],
+        dtype=bool,
+    ).reshape(len(spec.rules), len(spec.inputs))
+    rule_or = np.array(
+        [
+            r.connective == "or" and sum(a is not None for a in r.antecedents) >= 2
+            for r in spec.rules
+        ],
+        dtype=bool,
+    )
+    one_m = 1 << mfmt.frac_bits
+    weight_raw = np.array(
+        [
+            one_m
+            if r.weight == 1.0
+            else round_fraction(Fraction(r.weight) * one_m, modes.constants)
+            for r in spec.rules
+        ],
+        dtype=np.int64,
+    )
+
     out_lo, out_hi, out_mid = [], [], []
     for var, fmt in zip(spec.outputs, config.output_formats, strict=True):
         out_lo.append(_ceil(Fraction(var.lo) / fmt.lsb))
@@ -184,6 +220,12 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
             srom = shift_right_round(rom, shift, modes.strength)
             srom = np.concatenate([srom, np.full((srom.shape[0], 1), one_s, np.int64)], axis=1)
             t = srom[:, ante[:, i]]  # (addresses, rules); -1 -> the ONE column
+            # NOT: w_r <= strength(ONE - mu); an OR rule is bounded by 1.0 only
+            t_not = shift_right_round(one_m - rom, shift, modes.strength)[
+                :, np.maximum(ante[:, i], 0)
+            ]
+            t = np.where(negated[:, i][None, :], t_not, t)
+            t = np.where(rule_or[None, :], one_s, t)
             den_bound = min(den_bound, int(t.sum(axis=1).max()))
             for o in range(len(spec.outputs)):
                 mag = np.abs(centroid_raw[o][cons[:, o]])
@@ -218,7 +260,17 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
             f"spec {spec.name!r} (needs {need_num}, signed)"
         )
 
-    for arr in (*roms, ante, cons, *centroid_raw, *sample_raw, *sample_mu):
+    for arr in (
+        *roms,
+        ante,
+        cons,
+        negated,
+        rule_or,
+        weight_raw,
+        *centroid_raw,
+        *sample_raw,
+        *sample_mu,
+    ):
         arr.setflags(write=False)
     return FixedConstants(
         architecture=config.architecture,
@@ -250,11 +302,15 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
         denominator_bits=config.denominator_bits,
         numerator_bound=tuple(num_bound),
         denominator_bound=den_bound,
+        or_method=spec.or_method,
+        negated=negated,
+        rule_or=rule_or,
+        weight_raw=weight_raw,
     )
 
 
 def build_constants(spec: FisSpec, config: FixedConfig) -> FixedConstants:
     """All constants for ``spec`` + ``config`` (cached); ``ConfigError`` if widths can overflow
-    or the spec has what only the float reference evaluates (Sugeno, NOT, weights, OR)."""
+    or the spec has what only the float reference evaluates (Sugeno, inputs without sets)."""
     refuse_float_only(spec, config.source)
     return _build(spec, config)

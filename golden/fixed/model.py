@@ -120,6 +120,8 @@ class FixedModel:
     def _strengths_t(self, x: np.ndarray) -> np.ndarray:
         """Steps 2-4: rule strengths ``w`` int64 ``(rules, n)`` in the strength format."""
         c = self.constants
+        if not c.plain_rules:
+            return self._general_strengths_t(x)
         f = c.membership_format.frac_bits
         m = None
         for i, rom_t in enumerate(self._roms_t):
@@ -140,6 +142,36 @@ class FixedModel:
         if m is None:  # a spec without inputs cannot load; keep the shape right anyway
             m = np.full((c.n_rules, x.shape[0]), c.one_membership, np.int64)
         return shift_right_round(m, self._shift, c.rounding.strength)
+
+    def _general_strengths_t(self, x: np.ndarray) -> np.ndarray:
+        """Steps 2-4 with NOT, OR rules and weights, every rule at once per input: a
+        don't-care term is the identity of the rule's connective (1.0 for AND, 0 for OR),
+        which leaves min / max / the rounded products unchanged bit for bit."""
+        c = self.constants
+        f = c.membership_format.frac_bits
+        one = np.int64(c.one_membership)
+        is_or = c.rule_or[:, None]
+        acc = None
+        for i, rom_t in enumerate(self._roms_t):
+            mu_t = rom_t[:, c.input_formats[i].to_address(x[:, i])]  # (S_i + 1, n)
+            rows = mu_t[c.antecedents[:, i]]  # (rules, n); -1 -> the ONE row
+            rows = np.where(c.negated[:, i][:, None], one - rows, rows)  # 3c NOT, exact
+            rows = np.where(is_or & (c.antecedents[:, i] < 0)[:, None], 0, rows)
+            if acc is None:
+                acc = rows.copy()
+                continue
+            if c.and_method == "min":
+                conj = np.minimum(acc, rows)
+            else:
+                conj = shift_right_round(acc * rows, f, c.rounding.and_prod)
+            if c.or_method == "max":
+                disj = np.maximum(acc, rows)
+            else:  # probor: a + b - round(a * b / ONE), same rounding as the AND product
+                disj = acc + rows - shift_right_round(acc * rows, f, c.rounding.and_prod)
+            acc = np.where(is_or, disj, conj)
+        weighted = shift_right_round(acc * c.weight_raw[:, None], f, c.rounding.weight)
+        acc = np.where((c.weight_raw == one)[:, None], acc, weighted)  # 3e; weight 1 exact
+        return shift_right_round(acc, self._shift, c.rounding.strength)
 
     def _finish(self, num, den, o: int) -> np.ndarray:
         """Steps W8-W9 / C11-C12: divide, clamp, midpoint when ``den == 0``."""
@@ -229,16 +261,30 @@ class FixedModel:
         for i, rom in enumerate(c.membership_rom):
             mu.append(rom[c.input_formats[i].to_address(x_sat[:, i])])
         w = np.zeros((n, c.n_rules), dtype=np.int64)
+        one = 1 << f
         for r in range(c.n_rules):  # steps 3-4
-            m = np.full(n, 1 << f, dtype=np.int64)
+            terms = []
             for i in range(len(mu)):
                 a = c.antecedents[r, i]
                 if a < 0:
                     continue
-                if c.and_method == "min":
-                    m = np.minimum(m, mu[i][:, a])
-                else:
-                    m = shift_right_round(m * mu[i][:, a], f, c.rounding.and_prod)
+                terms.append(one - mu[i][:, a] if c.negated[r, i] else mu[i][:, a])  # 3c
+            if c.rule_or[r]:  # 3d: left to right from the first term
+                m = terms[0]
+                for t in terms[1:]:
+                    if c.or_method == "max":
+                        m = np.maximum(m, t)
+                    else:
+                        m = m + t - shift_right_round(m * t, f, c.rounding.and_prod)
+            else:
+                m = np.full(n, one, dtype=np.int64)
+                for t in terms:
+                    if c.and_method == "min":
+                        m = np.minimum(m, t)
+                    else:
+                        m = shift_right_round(m * t, f, c.rounding.and_prod)
+            if c.weight_raw[r] != one:  # 3e
+                m = shift_right_round(m * c.weight_raw[r], f, c.rounding.weight)
             w[:, r] = shift_right_round(m, f - g, c.rounding.strength)
         n_out = len(c.output_names)
         num = np.zeros((n, n_out), dtype=np.int64)
