@@ -42,12 +42,14 @@ from octofuzz.hw.fuzzy_common import (
     clamp_output,
     max_value,
     min_value,
+    out_of_range,
     round_shift,
     shape_of,
     stream_signature,
 )
 from octofuzz.hw.pipeline import Pipeline, Staged
-from octofuzz.hw.plans import CentroidPlan, lane_slots
+from octofuzz.hw.plans import CentroidPlan, general_front_end, lane_slots
+from octofuzz.hw.rule_ops import combine_terms, negate
 
 __all__ = ["FuzzyCentroidCore"]
 
@@ -457,7 +459,12 @@ class FuzzyCentroidCore(wiring.Component):
         g_width = self.constants.strength_format.width
         s_reg = [Signal(g_width, name=f"fe_w{j}", reset_less=True) for j in range(fe.slots)]
         t_d = Signal(len(ctl.t), name="fe_step_d", reset_less=True)  # step of s_reg
-        m.d.sync += t_d.eq(ctl.t)
+        t_src = ctl.t
+        for k in range(self.plan.combine["stages"]):
+            t_k = Signal(len(ctl.t), name=f"fe_step_p{k}", reset_less=True)
+            m.d.sync += t_k.eq(t_src)
+            t_src = t_k
+        m.d.sync += t_d.eq(t_src)
         if fe.sparse is not None:
             hits = self._fe_strengths_sparse(m, ctl, words, s_reg)
         else:
@@ -482,7 +489,13 @@ class FuzzyCentroidCore(wiring.Component):
             self.i.ready.eq(~fe_busy & (~wbuf_valid | take_w)),
             accept.eq(self.i.valid & self.i.ready),
         ]
-        m.d.sync += [rom_valid.eq(accept), upd.eq(stepping), upd_last.eq(stepping & step_last)]
+        # the rule combination's pipeline (prod AND, OR, NOT, weights) delays the updates
+        stepping_k, last_k = stepping, stepping & step_last
+        for k in range(self.plan.combine["stages"]):
+            a, b = Signal(name=f"fe_stepping_d{k}"), Signal(name=f"fe_last_d{k}")
+            m.d.sync += [a.eq(stepping_k), b.eq(last_k)]
+            stepping_k, last_k = a, b
+        m.d.sync += [rom_valid.eq(accept), upd.eq(stepping_k), upd_last.eq(last_k)]
         with m.If(accept):
             m.d.sync += fe_busy.eq(1)
         with m.If(rom_valid):
@@ -509,7 +522,8 @@ class FuzzyCentroidCore(wiring.Component):
             x = Value.cast(self.i.payload[name])
             xs = x.as_signed() if fmt.signed else x.as_unsigned()
             with m.If(ctl.accept):
-                m.d.sync += sat[i].eq((xs < c.input_lo_raw[i]) | (xs > c.input_hi_raw[i]))
+                lo, hi = c.input_lo_raw[i], c.input_hi_raw[i]
+                m.d.sync += sat[i].eq(out_of_range(xs, fmt, lo, hi))
             rom = c.membership_rom[i]
             init = []
             for word, row in enumerate(rom.tolist()):
@@ -584,7 +598,9 @@ class FuzzyCentroidCore(wiring.Component):
             mus = [data[s_ * mu_width : (s_ + 1) * mu_width] for s_ in range(n_sets[i])]
             opts.append([*mus, Const(1 << f_bits, mu_width)])  # last: don't care -> 1.0
         ante = c.antecedents.tolist()
-        for j in range(slots):
+        if general_front_end(c):
+            self._fe_general_slots(m, ctl, words, s_reg)
+        for j in range(slots if not general_front_end(c) else 0):
             vals = []
             for i in range(len(words)):
                 table = []
@@ -615,6 +631,60 @@ class FuzzyCentroidCore(wiring.Component):
             sel_of.append([js.index(row[0]) if row else 0 for row in per_t])
         exists = [bit_table([fe.order[t_][j] >= 0 for t_ in range(steps)]) for j in range(slots)]
         return _Hits(hits, exists, conflicts, hit_slots, sel_of)
+
+    def _fe_general_slots(self, m: Module, ctl: _FrontEndControl, words, s_reg) -> None:
+        """Steps 3b-4 with prod AND, OR, NOT and weights, a rule per step in each slot:
+        per step the terms (a don't care is 1.0 in an AND rule, 0 in an OR rule), NOT, the
+        connective and the weight come from constant tables indexed by the step; the
+        combination (:func:`octofuzz.hw.rule_ops.combine_terms`, free-running registers)
+        takes ``plan.combine["stages"]`` clocks before the strength register."""
+        c, fe, plan = self.constants, self.plan.front_end, self.plan.combine
+        steps = fe.steps
+        mu_width = c.membership_format.width
+        one = c.one_membership
+        n_sets = [rom.shape[1] for rom in c.membership_rom]
+        g_shift = c.membership_format.frac_bits - c.strength_format.frac_bits
+        ante = c.antecedents.tolist()
+        for j in range(fe.slots):
+            pe = Pipeline(m, Const(1, 1), prefix=f"fe{j}")
+            rules = [fe.order[t_][j] for t_ in range(steps)]
+            terms = []
+            for i, data in enumerate(words):
+                mus = [data[s_ * mu_width : (s_ + 1) * mu_width] for s_ in range(n_sets[i])]
+                opts = [*mus, Const(one, mu_width), Const(0, mu_width)]
+                table, neg = [], []
+                for r in rules:
+                    a = ante[r][i] if r >= 0 else -1
+                    if a >= 0:
+                        table.append(a)
+                    else:  # the connective's identity
+                        table.append(n_sets[i] + (1 if r >= 0 and c.rule_or[r] else 0))
+                    neg.append(int(r >= 0 and a >= 0 and bool(c.negated[r, i])))
+                v = _pick(opts, table, ctl.t)
+                if any(neg):
+                    v = Mux(const_table(neg, ctl.t, 2), negate(c, v), v)
+                terms.append(Staged(Value.cast(v), 0, f"fe{j}_term{i}"))
+            is_or = plan["uses_or"]
+            if plan["uses_or"] and plan["uses_and"]:
+                flags = [int(r >= 0 and bool(c.rule_or[r])) for r in rules]
+                is_or = Staged(const_table(flags, ctl.t, 2), 0, f"fe{j}_or")
+            weight = None
+            if plan["weighted"]:
+                ws = [int(c.weight_raw[r]) if r >= 0 else one for r in rules]
+                weight = Staged(const_table(ws, ctl.t, one + 1), 0, f"fe{j}_weight")
+            v = combine_terms(
+                pe,
+                c,
+                terms,
+                uses_and=plan["uses_and"],
+                uses_or=plan["uses_or"],
+                is_or=is_or,
+                weight=weight,
+                name=f"fe{j}",
+            )
+            if v.stage != plan["stages"]:
+                raise AssertionError(f"centroid front end: {v.stage} stages, plan {plan['stages']}")
+            m.d.sync += s_reg[j].eq(round_shift(Value.cast(v.value), g_shift, c.rounding.strength))
 
     def _fe_group_max(self, m: Module, ctl: _FrontEndControl, s_reg, t_d, h: _Hits):
         """C6': ``W_g <= max(W_g, s)`` for the rules of g (cleared on accept); "fired" for

@@ -23,7 +23,8 @@ from octofuzz.golden.errors import ConfigError
 from octofuzz.golden.qformat import QFormat
 from octofuzz.hw.payload import fuzzy_payload_layouts, stream_core_signature
 from octofuzz.hw.pipeline import Pipeline, Staged
-from octofuzz.hw.plans import ROM_STAGE, SparseWindows
+from octofuzz.hw.plans import ROM_STAGE, SparseWindows, general_front_end
+from octofuzz.hw.rule_ops import combine_terms, negate
 
 __all__ = [
     "ROM_STAGE",
@@ -38,6 +39,7 @@ __all__ = [
     "build_sparse_front_end",
     "min_value",
     "max_value",
+    "out_of_range",
 ]
 
 
@@ -54,16 +56,30 @@ def stream_signature(c) -> Signature:
 
 
 def check_supported(c) -> None:
-    """Refuse what the RTL does not implement yet (one line, the field and the reason)."""
-    if c.and_method != "min":
-        raise ConfigError(
-            f"{c.config_name}: and: the RTL implements and = 'min' only, not {c.and_method!r}"
-        )
+    """Refuse what the RTL does not implement yet (one line, the field and the reason).
+
+    The rule front end (min / prod AND, OR max / probor, NOT, weights) is built for both
+    architectures since issue 17."""
+    if c.and_method not in ("min", "prod"):
+        raise ConfigError(f"{c.config_name}: and: the RTL has no and = {c.and_method!r}")
     if c.architecture == "centroid" and c.implication != "min":
         raise ConfigError(
             f"{c.config_name}: implication: the centroid RTL implements "
             f"implication = 'min' only, not {c.implication!r}"
         )
+
+
+def out_of_range(xs: Value, fmt: QFormat, lo: int, hi: int) -> Value:
+    """Step 1's flag ``xs < lo or xs > hi``, leaving out a comparison that cannot be true
+    (an unsigned input whose range starts at 0: Verilator -Wall calls ``x < 0`` constant)."""
+    terms = []
+    if lo > fmt.min_raw:
+        terms.append(xs < lo)
+    if hi < fmt.max_raw:
+        terms.append(xs > hi)
+    if not terms:
+        return Const(0, 1)
+    return terms[0] if len(terms) == 1 else terms[0] | terms[1]
 
 
 def min_value(a, b):
@@ -99,7 +115,7 @@ def build_front_end(m: Module, p: Pipeline, c, x_ports) -> tuple[list[Staged], l
         x = Value.cast(x_ports[i])
         lo, hi = c.input_lo_raw[i], c.input_hi_raw[i]
         xs = x.as_signed() if fmt.signed else x.as_unsigned()
-        sat.append(Staged((xs < lo) | (xs > hi), 0, f"sat_{name}"))
+        sat.append(Staged(out_of_range(xs, fmt, lo, hi), 0, f"sat_{name}"))
         rom = c.membership_rom[i]
         n_sets = rom.shape[1]
         init = []
@@ -119,6 +135,8 @@ def build_front_end(m: Module, p: Pipeline, c, x_ports) -> tuple[list[Staged], l
                 for s in range(n_sets)
             ]
         )
+    if general_front_end(c):
+        return _general_strengths(p, c, mu), sat
     strengths = []
     one_f = Const(1 << f_bits, mu_width)
     for r, ante in enumerate(c.antecedents.tolist()):
@@ -137,6 +155,42 @@ def build_front_end(m: Module, p: Pipeline, c, x_ports) -> tuple[list[Staged], l
             )
         )
     return strengths, sat
+
+
+def _general_strengths(p: Pipeline, c, mu) -> list[Staged]:
+    """Steps 3b-4 with prod AND, OR, NOT and weights (:mod:`octofuzz.hw.rule_ops`), one
+    pipelined combination per rule; each ``w_r`` valid in ``plans.rule_stages(c)[r]``."""
+    f_bits = c.membership_format.frac_bits
+    g_bits = c.strength_format.frac_bits
+    one = c.one_membership
+    strengths = []
+    for r, ante in enumerate(c.antecedents.tolist()):
+        terms = []
+        for i, s in enumerate(ante):
+            if s < 0:
+                continue
+            t = mu[i][s]
+            if c.negated[r, i]:
+                t = p.comb(lambda v: negate(c, v), t, name=f"not{r}_{i}")
+            terms.append(t)
+        weight = int(c.weight_raw[r])
+        if terms:
+            is_or = bool(c.rule_or[r])
+            v = combine_terms(
+                p,
+                c,
+                terms,
+                uses_and=not is_or,
+                uses_or=is_or,
+                is_or=is_or,
+                weight=None if weight == one else weight,
+                name=f"r{r}",
+            )
+        else:  # all don't care: 1.0, times the weight (exact: round(ONE * w / ONE) = w)
+            v = Staged(Const(weight, c.membership_format.width), ROM_STAGE, f"r{r}_one")
+        w = p.comb(lambda x: round_shift(x, f_bits - g_bits, c.rounding.strength), v, name=f"w{r}")
+        strengths.append(p.stage(w, name=f"w{r}", shape=unsigned(c.strength_format.width)))
+    return strengths
 
 
 def clamp_needed(c, o: int) -> bool:
@@ -189,7 +243,8 @@ def build_sparse_front_end(m: Module, p: Pipeline, c, x_ports, sw: SparseWindows
     for i, (name, fmt) in enumerate(zip(c.input_names, c.input_formats, strict=True)):
         x = Value.cast(x_ports[i])
         xs = x.as_signed() if fmt.signed else x.as_unsigned()
-        sat.append(Staged((xs < c.input_lo_raw[i]) | (xs > c.input_hi_raw[i]), 0, f"sat_{name}"))
+        lo, hi = c.input_lo_raw[i], c.input_hi_raw[i]
+        sat.append(Staged(out_of_range(xs, fmt, lo, hi), 0, f"sat_{name}"))
         rom = c.membership_rom[i]
         width, bb = sw.widths[i], sw.base_bits[i]
         init = []

@@ -25,6 +25,10 @@ __all__ = [
     "share_pair_sums",
     "tree_stage",
     "signed_tree_stage",
+    "general_front_end",
+    "combine_stages",
+    "rule_stages",
+    "centroid_combine",
     "WavgPlan",
     "FrontEndPlan",
     "lane_slots",
@@ -63,6 +67,53 @@ def signed_tree_stage(stages: list[int]) -> int:
     return tree_stage(stages, levels_per_stage=1)
 
 
+def general_front_end(c) -> bool:
+    """True when the rule front end needs :mod:`octofuzz.hw.rule_ops` (prod AND, OR, NOT or
+    weights); plain min-AND rules keep the original min tree (the paper's netlist)."""
+    return c.and_method != "min" or not c.plain_rules
+
+
+def combine_stages(c, n_terms: int, *, uses_and: bool, uses_or: bool, weighted: bool) -> int:
+    """Stages :func:`octofuzz.hw.rule_ops.combine_terms` adds: 2 per product of two degrees
+    (MREG + PREG), min / max none."""
+    product = (uses_and and c.and_method == "prod") or (uses_or and c.or_method == "probor")
+    return max(0, n_terms - 1) * (2 if product else 0) + (2 if weighted else 0)
+
+
+def rule_stages(c) -> list[int]:
+    """Stage of each rule strength ``w_r`` in the wavg core's dense front end: the ROM words
+    in ``ROM_STAGE``, the rule's combination, the strength register."""
+    if not general_front_end(c):
+        return [ROM_STAGE + 1] * c.n_rules
+    out = []
+    for r in range(c.n_rules):
+        n = int((c.antecedents[r] >= 0).sum())
+        is_or = bool(c.rule_or[r])
+        extra = combine_stages(
+            c,
+            n,
+            uses_and=not is_or,
+            uses_or=is_or,
+            weighted=int(c.weight_raw[r]) != c.one_membership,
+        )
+        out.append(ROM_STAGE + (extra if n else 0) + 1)
+    return out
+
+
+def centroid_combine(c) -> dict[str, bool | int]:
+    """The folded centroid front end's rule combination (every slot alike, a rule per
+    step): which connectives occur, whether any rule is weighted, and the stages it adds
+    (0 for plain min-AND rules)."""
+    if not general_front_end(c):
+        return {"uses_and": True, "uses_or": False, "weighted": False, "stages": 0}
+    uses_or = bool(c.rule_or.any())
+    uses_and = bool((~c.rule_or).any())
+    weighted = bool((c.weight_raw != c.one_membership).any())
+    n = len(c.input_names)
+    stages = combine_stages(c, n, uses_and=uses_and, uses_or=uses_or, weighted=weighted)
+    return {"uses_and": uses_and, "uses_or": uses_or, "weighted": weighted, "stages": stages}
+
+
 class SparseWindows:
     """Per input, the window of ``width[i]`` consecutive sets that holds every non-zero
     membership of any input word (``first[i][word]`` = its first set), and the rule of each
@@ -95,7 +146,7 @@ class SparseWindows:
 def sparse_windows(c) -> SparseWindows | None:
     """:class:`SparseWindows` for ``c`` if the sparse evaluation applies, else ``None``."""
     ante = c.antecedents
-    if c.and_method != "min" or (ante < 0).any():
+    if c.and_method != "min" or (ante < 0).any() or general_front_end(c):
         return None
     rule_at = {}
     for r, row in enumerate(ante.tolist()):
@@ -208,8 +259,9 @@ class WavgPlan:
             rule_stage = ROM_STAGE + 2
             den = tree_stage([rule_stage] * combos)
             return den, [signed_tree_stage([rule_stage + 2] * combos) for _ in self.bases]
-        # dense: every rule strength in ROM_STAGE + 1, shared pair sums, one tree per group
-        nodes = [ROM_STAGE + 1] * c.n_rules
+        # dense: rule strengths (ROM_STAGE + 1 for min-AND rules), shared pair sums, one
+        # tree per group
+        nodes = rule_stages(c)
         pairs, reduced = share_pair_sums([tuple(range(c.n_rules)), *self.groups])
         for a, b in pairs:
             nodes.append(max(nodes[a], nodes[b]) + 1)
@@ -392,13 +444,16 @@ class CentroidPlan:
         #: engine + divider initiation interval (RoundBitDivider: q_bits + 1 clocks,
         #: + take + load); the front end gets the rest: FE_LEAD + steps + 1 <= it
         self.engine_ii = max(self.block, self.q_bits + 3)
-        self.front_end = FrontEndPlan(c, self.groups, self.engine_ii - FE_LEAD - 1)
+        #: the rule combination's pipeline (prod AND, OR, NOT, weights; 0 for min-AND)
+        self.combine = centroid_combine(c)
+        fe_extra = self.combine["stages"]
+        self.front_end = FrontEndPlan(c, self.groups, self.engine_ii - FE_LEAD - 1 - fe_extra)
         #: RoundBitDivider: q_bits + 1 clocks
         self.divider_cycles = self.q_bits + 1
         self.acc_stage = self._accumulator_stage()
         # input accepted (clock 0) -> W buffer after wstage clocks -> engine start next clock
         # -> B issues -> accumulator after acc_stage more -> take -> divider -> load -> valid
-        wstage = FE_LEAD + self.front_end.steps + 1
+        wstage = FE_LEAD + self.front_end.steps + 1 + fe_extra
         self.latency = (
             wstage + 1 + (self.block - 1) + self.acc_stage + 1 + 1 + self.divider_cycles + 1
         )

@@ -214,7 +214,24 @@ def harness_executable(dut: FuzzyDut, *, build_root: Path | str | None = None) -
         in_bytes=dut.in_layout.nbytes,
         out_bytes=dut.out_layout.nbytes,
         build_root=build_root,
+        extra_flags=harness_workaround_flags(dut.constants),
     )
+
+
+def harness_workaround_flags(constants) -> tuple[str, ...]:
+    """Verilator 5.048 at -O1 and above miscompiles cores with the general rule front end
+    (prod AND / OR / NOT / weights, ``hw/rule_ops.py``): measured on the 8-bit specs of
+    tests/test_cosim_rule_ops.py, 356 of 512 and 48 of 256 outputs wrong at -O3 (different
+    designs fail with -fno-dfg / -fno-dfg-peephole), 0 at -O0, where Amaranth's own
+    simulator agrees with the golden model. Those cores are verilated at -O0; the plain
+    min-AND cores (the paper's) keep -O3."""
+    from octofuzz.hw.plans import general_front_end
+
+    if getattr(constants, "architecture", None) in ("wavg", "centroid") and general_front_end(
+        constants
+    ):
+        return ("-O0",)
+    return ()
 
 
 def harness_check_sharded(

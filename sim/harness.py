@@ -73,9 +73,12 @@ def build_stream_harness(
     in_bytes: int,
     out_bytes: int,
     build_root: os.PathLike | str | None = None,
+    extra_flags: Sequence[str] = (),
 ) -> Path:
-    """Verilate ``toplevel`` with the stream harness; returns the executable (cached)."""
+    """Verilate ``toplevel`` with the stream harness; returns the executable (cached).
+    ``extra_flags`` go after the default ones (so ``-O0`` overrides ``-O3``)."""
     flags = ["--prefix", "Vdut", "-CFLAGS", f"-DIN_BYTES={in_bytes} -DOUT_BYTES={out_bytes}"]
+    flags += list(extra_flags)
     return build_verilated(
         name=name,
         sources=sources,

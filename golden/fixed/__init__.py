@@ -18,7 +18,7 @@ Public API
 
     - ``architecture`` (``"centroid"`` | ``"wavg"``), ``and_method``, ``implication``,
       ``rounding`` (``RoundingModes``: ``constants``, ``and_prod``, ``strength``,
-      ``implication``, ``divide``), ``input_names``, ``output_names``;
+      ``implication``, ``divide``, ``weight``), ``input_names``, ``output_names``;
     - ``input_formats[i]``, ``input_lo_raw[i]``, ``input_hi_raw[i]`` (saturation bounds);
     - ``membership_format`` (``uQ1.F``), ``strength_format`` (``uQ1.G``);
     - ``membership_rom[i]``: int64 ``(2**width_i, n_sets_i)``, row = the raw input word's
@@ -31,7 +31,11 @@ Public API
     - centroid: ``samples`` (M), ``lanes``, ``sample_raw[o]`` int64 ``(M,)`` sample points,
       ``sample_membership[o]`` int64 ``(M, n_sets_o)`` in the strength format;
     - ``numerator_bits`` (signed), ``denominator_bits`` (unsigned), and the exact worst cases
-      ``numerator_bound[o]``, ``denominator_bound`` they were checked against.
+      ``numerator_bound[o]``, ``denominator_bound`` they were checked against;
+    - the rule front end (C10): ``or_method``, ``negated`` bool ``(n_rules, n_inputs)``,
+      ``rule_or`` bool ``(n_rules,)`` (an OR over >= 2 antecedents), ``weight_raw`` int64
+      ``(n_rules,)`` (membership format; ``2**F`` = weight 1); ``plain_rules`` is True when
+      none of them applies (the paper).
 
     Helpers: ``constants.rules_for(o, s)`` (rules whose consequent for output ``o`` is set
     ``s``: the inputs of one max tree / one partial sum).
