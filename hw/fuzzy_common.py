@@ -64,6 +64,16 @@ def check_supported(c) -> None:
             f"{c.config_name}: implication: the centroid RTL implements "
             f"implication = 'min' only, not {c.implication!r}"
         )
+    if c.architecture == "centroid" and c.aggregation != "max":
+        raise ConfigError(
+            f"{c.config_name}: aggregation: the centroid RTL implements "
+            f"aggregation = 'max' only, not {c.aggregation!r}"
+        )
+    if c.architecture == "centroid" and c.defuzz != "centroid":
+        raise ConfigError(
+            f"{c.config_name}: defuzz: the centroid RTL implements "
+            f"defuzz = 'centroid' only, not {c.defuzz!r}"
+        )
 
 
 def min_value(a, b):

@@ -246,11 +246,12 @@ def test_spec_fit_checks(tmp_path):
     spec_text = (KIND_DIRS["fuzzy"] / "paper.toml").read_text()
     mom = tmp_path / "mom.toml"
     mom.write_text(spec_text.replace('defuzz = "centroid"', 'defuzz = "mom"'))
+    # the centroid architecture implements every Mamdani defuzzifier on its samples
+    assert load_fixed_config("paper-q", load_spec(mom)).architecture == "centroid"
+    # wavg is a weighted average of set centroids: it refuses, naming the way out
     with pytest.raises(ConfigError) as info:
-        load_fixed_config("paper-q", load_spec(mom))
+        load_fixed_config("paper-q-wavg", load_spec(mom))
     assert str(info.value).endswith(
-        "fixed.architecture: 'centroid' implements the centroid "
-        "defuzzifier; the spec asks for 'mom'"
+        "fixed.architecture: 'wavg' is a weighted average of set centroids, not defuzz = "
+        "'mom'; use architecture = 'centroid'"
     )
-    # the same spec is fine for wavg, which never claims to be Mamdani
-    assert load_fixed_config("paper-q-wavg", load_spec(mom)).architecture == "wavg"

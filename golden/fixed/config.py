@@ -19,6 +19,7 @@ from octofuzz.golden.spec_source import load_source
 
 __all__ = [
     "ARCHITECTURES",
+    "CENTROID_DEFUZZERS",
     "RoundingModes",
     "FixedConfig",
     "parse_fixed_config",
@@ -27,6 +28,8 @@ __all__ = [
 ]
 
 ARCHITECTURES = ("centroid", "wavg")
+#: Defuzzifiers of the centroid architecture, on the M-sample aggregate (docs/fixed-point.md).
+CENTROID_DEFUZZERS = ("centroid", "bisector", "mom", "som", "lom")
 #: Widest input word: its membership ROM has 2**width rows.
 MAX_INPUT_WIDTH = 20
 MAX_SAMPLES = 65536
@@ -264,16 +267,16 @@ def parse_fixed_config(
         lanes = _int(ctx, "centroid.lanes", cen["lanes"], 1, samples)
         if samples % lanes:
             raise ctx.fail("centroid.lanes", f"{lanes} does not divide samples = {samples}")
-        if spec.defuzz != "centroid":
+        if spec.defuzz not in CENTROID_DEFUZZERS:
             raise ctx.fail(
                 "fixed.architecture",
-                f"'centroid' implements the centroid "
-                f"defuzzifier; the spec asks for {spec.defuzz!r}",
+                f"'centroid' implements the defuzzifiers {', '.join(CENTROID_DEFUZZERS)}; "
+                f"the spec asks for {spec.defuzz!r}",
             )
-        if spec.aggregation != "max":
+        if spec.aggregation not in ("max", "sum"):
             raise ctx.fail(
                 "fixed.architecture",
-                f"'centroid' supports aggregation 'max' only; "
+                f"'centroid' supports aggregation 'max' or 'sum'; "
                 f"the spec asks for {spec.aggregation!r}",
             )
         if spec.implication not in ("min", "prod"):
@@ -283,6 +286,12 @@ def parse_fixed_config(
     else:
         if "centroid" in doc:
             raise ctx.fail("centroid", "only valid with architecture = 'centroid'")
+        if spec.defuzz != "centroid":
+            raise ctx.fail(
+                "fixed.architecture",
+                f"'wavg' is a weighted average of set centroids, not defuzz = "
+                f"{spec.defuzz!r}; use architecture = 'centroid'",
+            )
         for r, rule in enumerate(spec.rules, start=1):
             for o, c in enumerate(rule.consequents):
                 if c is None:

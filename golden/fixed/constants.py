@@ -72,6 +72,13 @@ class FixedConstants:
     denominator_bits: int
     numerator_bound: tuple[int, ...]
     denominator_bound: int
+    #: spec ``aggregation`` ("max" | "sum") and ``defuzz`` (centroid architecture: "centroid",
+    #: "bisector", "mom", "som", "lom"); steps C8'/C8s and C9'-C11 / D1-D4 of the doc
+    aggregation: str = "max"
+    defuzz: str = "centroid"
+    #: centroid: worst case of one sample of the aggregate, ``max_o max_k agg[o, k]``
+    #: (``ONE`` for max aggregation, up to ``n_rules * ONE`` for sum)
+    aggregate_bound: int = 0
 
     @property
     def n_rules(self) -> int:
@@ -161,6 +168,7 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
     sample_raw: list[np.ndarray] = []
     sample_mu: list[np.ndarray] = []
     num_bound: list[int] = []
+    agg_bound = 0
     if config.architecture == "wavg":
         for o, var in enumerate(spec.outputs):
             cents = np.zeros(len(var.sets), dtype=np.int64)
@@ -199,9 +207,23 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
             )
             sample_mu.append(mu)
             used = sorted(set(int(c) for c in cons[:, o] if c >= 0))
-            peak = mu[:, used].max(axis=1) if used else np.zeros(config.samples, np.int64)
-            den_bound = max(den_bound, int(peak.sum()))
-            num_bound.append(int((peak * np.abs(sample_raw[-1])).sum()))
+            if spec.aggregation == "sum":
+                # C8s: every rule adds at most its set's sample membership (w_r <= ONE; the
+                # rounded product of a sum of strengths W_s <= n_s * ONE is <= n_s * T)
+                rules_per_set = np.bincount(cons[:, o][cons[:, o] >= 0], minlength=mu.shape[1])
+                peak = mu @ rules_per_set if used else np.zeros(config.samples, np.int64)
+            else:
+                peak = mu[:, used].max(axis=1) if used else np.zeros(config.samples, np.int64)
+            agg_bound = max(agg_bound, int(peak.max(initial=0)))
+            y_abs = np.abs(sample_raw[-1])
+            if spec.defuzz == "mom":  # D2: count and sum of the maximising samples
+                den_bound = max(den_bound, config.samples)
+                num_bound.append(int(y_abs.sum()))
+            elif spec.defuzz in ("som", "lom"):  # D3: no sum, only the all-zero test
+                num_bound.append(0)
+            else:  # centroid C9'-C10; bisector D1 needs the total (den) only
+                den_bound = max(den_bound, int(peak.sum()))
+                num_bound.append(int((peak * y_abs).sum()) if spec.defuzz == "centroid" else 0)
 
     need_den = _bits_unsigned(den_bound)
     if config.denominator_bits < need_den:
@@ -250,6 +272,9 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
         denominator_bits=config.denominator_bits,
         numerator_bound=tuple(num_bound),
         denominator_bound=den_bound,
+        aggregation=spec.aggregation,
+        defuzz=spec.defuzz,
+        aggregate_bound=0 if config.architecture == "wavg" else agg_bound,
     )
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from octofuzz.golden.fixed.centroid_tables import CentroidSums, implication
 from octofuzz.golden.fixed.constants import FixedConstants, build_constants
 from octofuzz.golden.fixed.rounding import divide_round, shift_right_round
+from octofuzz.golden.fixed.sampled_defuzz import aggregate, finish_sampled, sampled_sums
 
 __all__ = ["FixedResult", "FixedModel"]
 
@@ -48,7 +49,11 @@ class FixedModel:
         ]
         self._shift = c.membership_format.frac_bits - c.strength_format.frac_bits
         self._centroid_sums = None
-        if c.architecture == "centroid":
+        #: max aggregation + centroid: the table-driven sums; otherwise the sampled aggregate
+        self._sampled = c.architecture == "centroid" and (
+            c.aggregation != "max" or c.defuzz != "centroid"
+        )
+        if c.architecture == "centroid" and not self._sampled:
             self._plan_set_strengths()
             cache: dict[bytes, CentroidSums] = {}
             sums = []
@@ -65,7 +70,7 @@ class FixedModel:
                     )
                 sums.append(cache[key])
             self._centroid_sums = sums
-        else:
+        elif c.architecture == "wavg":
             self._cmat_t = np.stack(
                 [c.centroid_raw[o][c.consequents[:, o]] for o in range(len(c.output_names))], axis=0
             ).astype(np.int64)  # (outputs, rules)
@@ -175,6 +180,28 @@ class FixedModel:
             for o in range(out.shape[1]):
                 out[:, o] = self._finish(num_t[o], den, o)
             return out, fired
+        if self._sampled:
+            for o in range(out.shape[1]):
+                agg = aggregate(
+                    w_t,
+                    c.consequents[:, o],
+                    c.sample_membership[o],
+                    method=c.implication,
+                    aggregation=c.aggregation,
+                    g=c.strength_format.frac_bits,
+                    mode=c.rounding.implication,
+                )
+                num, den = sampled_sums(agg, c.sample_raw[o], c.defuzz)
+                out[:, o] = finish_sampled(
+                    num,
+                    den,
+                    c.defuzz,
+                    c.rounding.divide,
+                    c.output_lo_raw[o],
+                    c.output_hi_raw[o],
+                    c.output_mid_raw[o],
+                )
+            return out, fired
         strengths = [
             np.zeros((c.sample_membership[o].shape[1], n), dtype=np.int64)
             for o in range(out.shape[1])
@@ -199,10 +226,14 @@ class FixedModel:
         saturated, w, num, den = self._naive_stages(x_raw)
         no_rule = (w == 0).all(axis=1)  # step 5
         out = np.zeros(num.shape, dtype=np.int64)
-        for o in range(len(c.output_names)):  # W8-W9 / C11-C12
+        divides = c.architecture == "wavg" or c.defuzz in ("centroid", "mom")
+        for o in range(len(c.output_names)):  # W8-W9 / C11-C12 / D5
             q = np.zeros(num.shape[0], dtype=np.int64)
             nz = den[:, o] != 0
-            q[nz] = divide_round(num[nz, o], den[nz, o], c.rounding.divide)
+            if divides:
+                q[nz] = divide_round(num[nz, o], den[nz, o], c.rounding.divide)
+            else:  # bisector, som, lom: num is the chosen sample point
+                q[nz] = num[nz, o]
             q = np.clip(q, c.output_lo_raw[o], c.output_hi_raw[o])
             out[:, o] = np.where(nz, q, c.output_mid_raw[o])
         return FixedResult(outputs_raw=out, input_saturated=saturated, no_rule_fired=no_rule)
@@ -212,7 +243,9 @@ class FixedModel:
         return self._naive_stages(x_raw)[1]
 
     def accumulators_raw(self, x_raw) -> tuple[np.ndarray, np.ndarray]:
-        """``(num, den)`` int64 ``(n, outputs)`` before the division (W6-W7 / C9'-C10)."""
+        """``(num, den)`` int64 ``(n, outputs)`` before the division (W6-W7 / C9'-C10; for
+        the other defuzzifiers the pair of D1-D4: bisector ``(y[j], Σ agg)``, mom
+        ``(Σ y over the maximisers, their count)``, som / lom ``(y[first / last], max agg)``)."""
         _, _, num, den = self._naive_stages(x_raw)
         return num, den
 
@@ -251,15 +284,70 @@ class FixedModel:
             else:
                 table = c.sample_membership[o]
                 big_w = np.zeros((n, table.shape[1]), dtype=np.int64)
-                for r in range(c.n_rules):  # C6'
+                for r in range(c.n_rules):  # C6' (max) / C6s (sum)
                     s = c.consequents[r, o]
                     if s >= 0:
-                        big_w[:, s] = np.maximum(big_w[:, s], w[:, r])
-                for k in range(c.samples):  # C7'-C10
-                    v = implication(
-                        big_w, table[k][None, :], c.implication, g, c.rounding.implication
-                    )
-                    agg = v.max(axis=1)
-                    den[:, o] += agg
-                    num[:, o] += agg * c.sample_raw[o][k]
+                        if c.aggregation == "max":
+                            big_w[:, s] = np.maximum(big_w[:, s], w[:, r])
+                        else:
+                            big_w[:, s] += w[:, r]
+                aggs = np.zeros((n, c.samples), dtype=np.int64)
+                for k in range(c.samples):  # C7'-C8' / C7s-C8s
+                    if c.aggregation == "sum" and c.implication == "min":
+                        agg = np.zeros(n, dtype=np.int64)
+                        for r in range(c.n_rules):
+                            s = c.consequents[r, o]
+                            if s >= 0:
+                                agg += np.minimum(w[:, r], table[k, s])
+                    else:
+                        v = implication(
+                            big_w, table[k][None, :], c.implication, g, c.rounding.implication
+                        )
+                        agg = v.max(axis=1) if c.aggregation == "max" else v.sum(axis=1)
+                    aggs[:, k] = agg
+                num[:, o], den[:, o] = _naive_defuzz(aggs, c.sample_raw[o], c.defuzz)
         return saturated, w, num, den
+
+
+def _naive_defuzz(aggs: np.ndarray, y: np.ndarray, defuzz: str):
+    """C9'-C10 / D1-D4 sample by sample, with the running registers of the doc."""
+    n, m_samples = aggs.shape
+    num = np.zeros(n, dtype=np.int64)
+    den = np.zeros(n, dtype=np.int64)
+    if defuzz == "centroid":
+        for k in range(m_samples):
+            den += aggs[:, k]
+            num += aggs[:, k] * y[k]
+        return num, den
+    if defuzz == "bisector":  # pass 1: the total; pass 2: the first k with 2 * P_k >= total
+        for k in range(m_samples):
+            den += aggs[:, k]
+        prefix = np.zeros(n, dtype=np.int64)
+        found = np.zeros(n, dtype=bool)
+        for k in range(m_samples):
+            prefix += aggs[:, k]
+            hit = ~found & (2 * prefix >= den)
+            num[hit] = y[k]
+            found |= hit
+        return num, den
+    peak = np.zeros(n, dtype=np.int64)  # running max, its first / last sample, count, sum
+    first = np.zeros(n, dtype=np.int64)
+    last = np.zeros(n, dtype=np.int64)
+    count = np.zeros(n, dtype=np.int64)
+    total_y = np.zeros(n, dtype=np.int64)
+    for k in range(m_samples):
+        a = aggs[:, k]
+        above = a > peak
+        tie = a == peak
+        peak = np.where(above, a, peak)
+        first = np.where(above, k, first)
+        last = np.where(above | tie, k, last)
+        count = np.where(above, 1, count + tie)
+        total_y = np.where(above, y[k], total_y + tie * y[k])
+    if defuzz == "mom":
+        return total_y, np.where(peak > 0, count, 0)
+    if defuzz == "som":
+        return y[first], peak
+    if defuzz == "lom":
+        return y[last], peak
+    raise ValueError(f"unknown defuzzifier {defuzz!r}")
