@@ -63,6 +63,10 @@ def const_table(values: list[int], index: Value, n: int) -> Value:
     return Cat(*bits)
 
 
+def _add(a, b):
+    return a + b
+
+
 def mux_tree(options: list, sel: Value) -> Value:
     """``options[sel]`` as a binary tree of 2:1 muxes on the bits of ``sel``."""
     level = [Value.cast(v) for v in options]
@@ -150,6 +154,7 @@ class _LaneBuilder:
     def __init__(self, m: Module, c, plan, eng: _Engine):
         self.m, self.c, self.plan, self.eng = m, c, plan, eng
         self.g_width = c.strength_format.width
+        self.g_frac = c.strength_format.frac_bits
         self.block = plan.block
         self._w_copies: dict[tuple[int, int], Value] = {}
         # sample points: one ROM per distinct (y column, skew), shared by the engines (the
@@ -164,7 +169,7 @@ class _LaneBuilder:
             return eng.pe.at(eng.w0[g], stage)
         if (g, stage) not in self._w_copies:
             pulse = eng.pe.at(eng.start, stage - 1)
-            reg = Signal(self.g_width, name=f"weng{g}_c{stage}", reset_less=True)
+            reg = Signal(self.plan.group_widths[g], name=f"weng{g}_c{stage}", reset_less=True)
             with m.If(eng.en & pulse):
                 m.d.sync += reg.eq(eng.w_eng[g])
             self._w_copies[(g, stage)] = reg
@@ -218,11 +223,20 @@ class _LaneBuilder:
             mu_q = word[:g_width]
             w_opts = [self.w_at(gids[q + o], skew + 2) for o in range(n_opt)]
             w_q = mux_tree(w_opts, word[g_width:]) if n_opt > 1 else w_opts[0]
-            v = Staged(min_value(w_q, mu_q), skew + 2, f"vmin_b{b}_l{lane}_{q}")
+            if self.c.implication == "prod":  # C7'' / C7s: DSP48E1 multiply (MREG), round
+                prod = pe.stage(Staged(w_q * mu_q, skew + 2, f"vprod_b{b}_l{lane}_{q}"))
+                v = Staged(
+                    round_shift(prod.value, self.g_frac, self.c.rounding.implication),
+                    prod.stage,
+                    f"vimp_b{b}_l{lane}_{q}",
+                )
+            else:
+                v = Staged(min_value(w_q, mu_q), skew + 2, f"vmin_b{b}_l{lane}_{q}")
             mins.append(pe.stage(v))
         if len(mins) == 1:
             return mins[0]
-        return pe.tree(mins, max_value, name=f"agg_b{b}_l{lane}", levels_per_stage=1)
+        op = max_value if self.c.aggregation == "max" else _add  # C8' / C8s
+        return pe.tree(mins, op, name=f"agg_b{b}_l{lane}", levels_per_stage=1)
 
     def engine_sums(self, b: int, per_lane) -> tuple[Staged, Staged]:
         """Engine ``b``'s per-issue terms: ``Σ_lanes agg * y`` (num) and ``Σ_lanes agg``
@@ -290,14 +304,14 @@ class FuzzyCentroidCore(wiring.Component):
     def _engine_issue(self, m: Module, take_w, wbuf, wflags, wbuf_valid) -> _Engine:
         """The engine's issue counter: takes the W buffer when free (``take_w``), then issues
         ``t = 0 .. B-1`` (one sample per lane a clock) with the W registers held."""
-        g_width = self.constants.strength_format.width
+        widths = self.plan.group_widths
         block = self.plan.block
         n_groups = len(wbuf)
         eng_en = Signal()
         pe = Pipeline(m, eng_en)
         issuing = Signal()
         t = Signal(range(max(block, 2)))
-        w_eng = [Signal(g_width, name=f"w_eng{g}", reset_less=True) for g in range(n_groups)]
+        w_eng = [Signal(widths[g], name=f"w_eng{g}", reset_less=True) for g in range(n_groups)]
         f_eng = Signal(len(wflags), reset_less=True)
         # t_last / t_first are registers (t == B-1 / t == 0), so that the handshake
         # (can_start -> i.ready -> front-end enables) does not wait for a comparator
@@ -623,11 +637,14 @@ class FuzzyCentroidCore(wiring.Component):
         steps, slots = fe.steps, fe.slots
         g_width = self.constants.strength_format.width
         accept, upd = ctl.accept, ctl.upd
-        w_regs = [Signal(g_width, name=f"w_g{g}", reset_less=True) for g in range(fe.n_groups)]
+        w_regs = [
+            Signal(self.plan.group_widths[g], name=f"w_g{g}", reset_less=True)
+            for g in range(fe.n_groups)
+        ]
         # one strength per step and few steps (sparse): W_g is 0 or the strength of an
         # earlier step, so "s > W_g" is "s beats that step": steps - 1 comparators shared
         # by all groups (each group keeps the step of its maximum) instead of one per group
-        rank = slots == 1 and 1 < steps <= 4
+        rank = slots == 1 and 1 < steps <= 4 and not self.plan.group_sum
         if rank:
             beats = []
             for k in range(steps - 1):
@@ -648,6 +665,16 @@ class FuzzyCentroidCore(wiring.Component):
                     m.d.sync += [w_g.eq(0), seen.eq(0)]
                 with m.Elif(upd & ce):
                     m.d.sync += [w_g.eq(s_reg[0]), best.eq(t_d), seen.eq(1)]
+                continue
+            if self.plan.group_sum:  # C6s: W_g <= W_g + the step's strengths of g's rules
+                added = [Mux(hit, s_reg[j], 0) for hit, j in zip(h.hits[g], js, strict=True)]
+                total = added[0]
+                for other in added[1:]:
+                    total = total + other
+                with m.If(accept):
+                    m.d.sync += w_g.eq(0)
+                with m.Elif(upd & Cat(*h.hits[g]).any()):
+                    m.d.sync += w_g.eq(w_g + total)
                 continue
             if len(js) == 1:
                 cand, ce = s_reg[js[0]], h.hits[g][0]

@@ -59,16 +59,6 @@ def check_supported(c) -> None:
         raise ConfigError(
             f"{c.config_name}: and: the RTL implements and = 'min' only, not {c.and_method!r}"
         )
-    if c.architecture == "centroid" and c.implication != "min":
-        raise ConfigError(
-            f"{c.config_name}: implication: the centroid RTL implements "
-            f"implication = 'min' only, not {c.implication!r}"
-        )
-    if c.architecture == "centroid" and c.aggregation != "max":
-        raise ConfigError(
-            f"{c.config_name}: aggregation: the centroid RTL implements "
-            f"aggregation = 'max' only, not {c.aggregation!r}"
-        )
     if c.architecture == "centroid" and c.defuzz != "centroid":
         raise ConfigError(
             f"{c.config_name}: defuzz: the centroid RTL implements "

@@ -21,6 +21,7 @@ __all__ = [
     "FE_LEAD",
     "SparseWindows",
     "sparse_windows",
+    "per_rule_terms",
     "strength_groups",
     "share_pair_sums",
     "tree_stage",
@@ -119,14 +120,22 @@ def sparse_windows(c) -> SparseWindows | None:
     return SparseWindows(c, widths, firsts, rule_at)
 
 
+def per_rule_terms(c) -> bool:
+    """Centroid with sum aggregation and min implication: ``Σ_r min(w_r, T)`` has one term
+    per rule (min does not distribute over the sum), so every rule is its own group."""
+    return c.architecture == "centroid" and c.aggregation == "sum" and c.implication == "min"
+
+
 def strength_groups(c) -> dict[tuple[int, ...], int]:
-    """Distinct non-empty ``rules_for(o, s)`` tuples → group id (first-seen order)."""
+    """Distinct non-empty ``rules_for(o, s)`` tuples → group id (first-seen order); one
+    group ``(r,)`` per rule when :func:`per_rule_terms`."""
     groups: dict[tuple[int, ...], int] = {}
     for o in range(len(c.output_names)):
         for s in sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0}):
             rules = c.rules_for(o, s)
-            if rules not in groups:
-                groups[rules] = len(groups)
+            for key in [(r,) for r in rules] if per_rule_terms(c) else [rules]:
+                if key not in groups:
+                    groups[key] = len(groups)
     return groups
 
 
@@ -395,6 +404,17 @@ class CentroidPlan:
         self.front_end = FrontEndPlan(c, self.groups, self.engine_ii - FE_LEAD - 1)
         #: RoundBitDivider: q_bits + 1 clocks
         self.divider_cycles = self.q_bits + 1
+        #: group register W_g: a max (or one rule) fits the strength format; the sum of the
+        #: rules of a set (prod implication, sum aggregation, C6s) needs n_g * ONE
+        self.group_sum = c.aggregation == "sum" and not per_rule_terms(c)
+        width = c.strength_format.width
+        self.group_widths = [
+            (len(rules) * c.one_strength).bit_length() if self.group_sum else width
+            for rules in self.groups
+        ]
+        #: implication in the lanes: min (one registered stage) or a DSP multiply (product
+        #: registered, then rounded and registered)
+        self.imp_stages = 2 if c.implication == "prod" else 1
         self.acc_stage = self._accumulator_stage()
         # input accepted (clock 0) -> W buffer after wstage clocks -> engine start next clock
         # -> B issues -> accumulator after acc_stage more -> take -> divider -> load -> valid
@@ -409,7 +429,8 @@ class CentroidPlan:
         """Engine stage in which the last lane's num / den terms reach the accumulators.
 
         Per active lane (skew s = its rank among the engine's lanes with groups): ROM word
-        registered in s + 2, one ``min`` per slot registered (s + 3), a max tree of one level
+        registered in s + 2, one ``min`` per slot registered (s + 3; prod implication: the
+        product in s + 3, rounded in s + 4), a max (sum aggregation: add) tree of one level
         per stage; lane s enters the post-adder chain in ``base + s`` (num + 2, den + 1).
         """
         stages = [1]
@@ -420,7 +441,8 @@ class CentroidPlan:
                     continue
                 skew = len(aggs)
                 slots, _rows = lane_slots(mems)
-                agg = skew + 3 if slots == 1 else tree_stage([skew + 3] * slots, 1)
+                v = skew + 2 + self.imp_stages
+                agg = v if slots == 1 else tree_stage([v] * slots, 1)
                 aggs.append((skew, agg))
             if not aggs:
                 stages.append(0)
@@ -433,10 +455,15 @@ class CentroidPlan:
     def _curve(self, c, o):
         """Per sample: sorted (group id, membership) of the sets that can contribute."""
         sets = sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0})
-        group_of = {s: self.groups[c.rules_for(o, s)] for s in sets}
+        if per_rule_terms(c):
+            group_of = {s: [self.groups[(r,)] for r in c.rules_for(o, s)] for s in sets}
+        else:
+            group_of = {s: [self.groups[c.rules_for(o, s)]] for s in sets}
         sm = c.sample_membership[o]
         return tuple(
-            tuple(sorted((group_of[s], int(sm[k, s])) for s in sets if int(sm[k, s]) > 0))
+            tuple(
+                sorted((g, int(sm[k, s])) for s in sets if int(sm[k, s]) > 0 for g in group_of[s])
+            )
             for k in range(sm.shape[0])
         )
 
