@@ -140,6 +140,7 @@ class _Accumulated:
     flags: Signal
     take: Signal
     div_busy: Signal
+    peak: list
 
 
 class _LaneBuilder:
@@ -265,6 +266,52 @@ class _LaneBuilder:
             den = Staged(pe.reg(dsum, name=f"lden_b{b}_l{lane}"), st + 1, f"lden{b}")
         return num, den
 
+    def engine_extrema(self, b: int, per_lane) -> tuple[Staged, Staged, Staged]:
+        """Engine ``b``'s per-issue terms for mom / som / lom (D2-D4): the lanes' samples
+        merged by :func:`merge_extrema` in a chain (lane s in stage base + s, one register
+        per lane, one more at the end so the terms reach the centroid's accumulator stage).
+        Returns ``(peak, num, den)``: the largest aggregate, then mom: the sum of ``y`` and
+        the count of the samples reaching it; som / lom: the smallest / largest such ``y``."""
+        pe, dz = self.eng.pe, self.c.defuzz
+        y_fmt = self.c.output_formats[self.plan.bases[b]]
+        entries = []
+        for lane, (gids, mems, ys) in enumerate(per_lane):
+            if not gids:  # agg == 0 there: never above a fired maximum, and if nothing
+                continue  # fired the output is the midpoint anyway
+            skew = len(entries)
+            agg_s = self.aggregate(b, lane, gids, mems, skew)
+            entries.append((lane, skew, agg_s, self.lane_y(lane, ys, y_fmt, skew)))
+        if not entries:
+            zero = Staged(Const(0, 1), 0, f"lx{b}")
+            return zero, zero, zero
+        base = max(agg_s.stage - skew for _, skew, agg_s, _ in entries)
+        state = None
+        for lane, skew, agg_s, y_rom in entries:
+            st = base + skew
+            term = (pe.at(agg_s, st), pe.at(y_rom, st), Const(1, 1))
+            if state is not None:
+                term = merge_extrema(state, term, dz)
+            state = tuple(
+                pe.reg(v, name=f"lx{k}_b{b}_l{lane}") for k, v in enumerate(term)
+            )  # stage st + 1
+        last = base + entries[-1][1] + 1
+        state = tuple(pe.reg(v, name=f"lx{k}_b{b}_out") for k, v in enumerate(state))
+        return tuple(Staged(v, last + 1, f"lx{k}_{b}") for k, v in enumerate(state))
+
+
+def merge_extrema(left, right, defuzz: str):
+    """Merge two ``(peak, y, count)`` summaries of disjoint sample sets (D2-D4): the larger
+    peak; mom: the sums of ``y`` and of the counts of the sides reaching it; som / lom: the
+    smaller / larger ``y`` of those sides (``y`` is non-decreasing in ``k``, so this is the
+    first / last maximiser whatever order the samples come in)."""
+    (a1, n1, d1), (a2, n2, d2) = left, right
+    peak = max_value(a1, a2)
+    e1, e2 = a1 >= a2, a2 >= a1
+    if defuzz == "mom":
+        return peak, Mux(e1, n1, 0) + Mux(e2, n2, 0), Mux(e1, d1, 0) + Mux(e2, d2, 0)
+    pick = min_value(n1, n2) if defuzz == "som" else max_value(n1, n2)
+    return peak, Mux(e1 & e2, pick, Mux(e1, n1, n2)), Const(1, 1)
+
 
 class FuzzyCentroidCore(wiring.Component):
     """``centroid`` core for one spec + fixed config (``constants`` from octofuzz.golden.fixed).
@@ -293,12 +340,16 @@ class FuzzyCentroidCore(wiring.Component):
         wbuf, wflags, wbuf_valid = self._front_end(m, take_w)
         eng = self._engine_issue(m, take_w, wbuf, wflags, wbuf_valid)
         lanes = _LaneBuilder(m, self.constants, self.plan, eng)
-        num_terms, den_terms = [], []
+        num_terms, den_terms, peak_terms = [], [], []
         for b, per_lane in enumerate(self.plan.lanes):
-            num, den = lanes.engine_sums(b, per_lane)
+            if self.constants.defuzz == "centroid":
+                num, den = lanes.engine_sums(b, per_lane)
+            else:
+                peak, num, den = lanes.engine_extrema(b, per_lane)
+                peak_terms.append(peak)
             num_terms.append(num)
             den_terms.append(den)
-        acc = self._accumulate(m, eng, num_terms, den_terms)
+        acc = self._accumulate(m, eng, num_terms, den_terms, peak_terms)
         self._divide_and_output(m, acc)
 
     def _engine_issue(self, m: Module, take_w, wbuf, wflags, wbuf_valid) -> _Engine:
@@ -346,12 +397,15 @@ class FuzzyCentroidCore(wiring.Component):
             n_flags=len(wflags),
         )
 
-    def _accumulate(self, m: Module, eng: _Engine, num_terms, den_terms) -> _Accumulated:
+    def _accumulate(
+        self, m: Module, eng: _Engine, num_terms, den_terms, peak_terms
+    ) -> _Accumulated:
         """Per engine, Σ over the B issues of the lanes' num / den terms; the engine stalls
         while a finished sum waits for a busy divider (``take`` hands it over)."""
         c, plan = self.constants, self.plan
         pe, eng_en = eng.pe, eng.en
-        acc_stage = max([x.stage for x in num_terms + den_terms] + [1])
+        acc_stage = max([x.stage for x in num_terms + den_terms + peak_terms] + [1])
+        extrema = c.defuzz != "centroid"
         # the control bits must be reset (mid-stream reset drains the engine)
         ctl = eng.ctl0.value
         for k in range(acc_stage):
@@ -363,12 +417,16 @@ class FuzzyCentroidCore(wiring.Component):
         flags_a = pe.at(eng.flags0, acc_stage)
 
         acc_num = [
-            Signal(signed(c.numerator_bits), name=f"acc_num{b}", reset_less=True)
+            Signal(signed(plan.numerator_bits), name=f"acc_num{b}", reset_less=True)
             for b in range(len(plan.bases))
         ]
         acc_den = [
-            Signal(unsigned(c.denominator_bits), name=f"acc_den{b}", reset_less=True)
+            Signal(unsigned(plan.denominator_bits), name=f"acc_den{b}", reset_less=True)
             for b in range(len(plan.bases))
+        ]
+        acc_peak = [
+            Signal(unsigned(plan.aggregate_bits), name=f"acc_peak{b}", reset_less=True)
+            for b in range(len(plan.bases) if extrema else 0)
         ]
         acc_flags = Signal(eng.n_flags, reset_less=True)
         acc_done = Signal()
@@ -383,8 +441,23 @@ class FuzzyCentroidCore(wiring.Component):
             (pe.at(num_terms[b], acc_stage), pe.at(den_terms[b], acc_stage))
             for b in range(len(plan.bases))
         ]
+        peaks = [pe.at(peak_terms[b], acc_stage) for b in range(len(acc_peak))]
         with m.If(eng_en & valid_a):
             for b, (nt, dt) in enumerate(aligned):
+                if extrema:  # D2-D4: merge the issue's summary into the running one
+                    merged = merge_extrema(
+                        (acc_peak[b], acc_num[b], acc_den[b]), (peaks[b], nt, dt), c.defuzz
+                    )
+                    m.d.sync += [
+                        reg.eq(Mux(first_a, new, old))
+                        for reg, new, old in zip(
+                            (acc_peak[b], acc_num[b], acc_den[b]),
+                            (peaks[b], nt, dt),
+                            merged,
+                            strict=True,
+                        )
+                    ]
+                    continue
                 m.d.sync += [
                     # (first: 0 + term; the mask folds into the adder's LUTs)
                     acc_num[b].eq(Mux(first_a, 0, acc_num[b]) + nt),
@@ -396,7 +469,7 @@ class FuzzyCentroidCore(wiring.Component):
             raise AssertionError(
                 f"centroid core: accumulator stage {acc_stage}, plan {plan.acc_stage}"
             )
-        return _Accumulated(acc_num, acc_den, acc_flags, take, div_busy)
+        return _Accumulated(acc_num, acc_den, acc_flags, take, div_busy, acc_peak)
 
     def _divide_and_output(self, m: Module, acc: _Accumulated) -> None:
         """One sequential divider per engine (|num| / den), then per output sign, clamp or
@@ -416,12 +489,16 @@ class FuzzyCentroidCore(wiring.Component):
             m.submodules[f"div{b}"] = div
             n_neg = acc_num[b][-1]
             # |num| = (num ^ sign) + sign: one LUT per bit in the carry chain
-            mag = (acc_num[b].as_unsigned() ^ n_neg.replicate(c.numerator_bits)) + n_neg
+            mag = (acc_num[b].as_unsigned() ^ n_neg.replicate(len(acc_num[b]))) + n_neg
             nb = Signal(name=f"div_neg{b}", reset_less=True)
             zb = Signal(name=f"div_zero{b}", reset_less=True)
-            m.d.comb += [div.start.eq(take), div.n.eq(mag), div.d.eq(acc_den[b])]
+            # centroid, mom: num / den; som / lom: the chosen sample point, divided by 1
+            # (the divider is kept so the schedule is the centroid's); empty: D5 / C12
+            divisor = acc_den[b] if c.defuzz in ("centroid", "mom") else Const(1, 1)
+            empty = acc_den[b] == 0 if c.defuzz == "centroid" else acc.peak[b] == 0
+            m.d.comb += [div.start.eq(take), div.n.eq(mag), div.d.eq(divisor)]
             with m.If(take):
-                m.d.sync += [nb.eq(n_neg), zb.eq(acc_den[b] == 0)]
+                m.d.sync += [nb.eq(n_neg), zb.eq(empty)]
             divs.append(div)
             neg.append(nb)
             zero.append(zb)

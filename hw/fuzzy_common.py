@@ -59,10 +59,10 @@ def check_supported(c) -> None:
         raise ConfigError(
             f"{c.config_name}: and: the RTL implements and = 'min' only, not {c.and_method!r}"
         )
-    if c.architecture == "centroid" and c.defuzz != "centroid":
+    if c.architecture == "centroid" and c.defuzz not in ("centroid", "mom", "som", "lom"):
         raise ConfigError(
             f"{c.config_name}: defuzz: the centroid RTL implements "
-            f"defuzz = 'centroid' only, not {c.defuzz!r}"
+            f"defuzz = 'centroid', 'mom', 'som', 'lom', not {c.defuzz!r}"
         )
 
 

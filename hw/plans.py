@@ -378,7 +378,7 @@ class CentroidPlan:
             mirror = (curve[::-1], tuple(-v for v in y[::-1]))
             if key in keys:
                 self.output_base.append((keys[key], 1))
-            elif mirror in keys:
+            elif mirror in keys and c.defuzz in ("centroid", "mom"):  # som(-y) = -lom(y)
                 self.output_base.append((keys[mirror], -1))
             else:
                 keys[key] = len(self.bases)
@@ -416,6 +416,15 @@ class CentroidPlan:
         #: registered, then rounded and registered)
         self.imp_stages = 2 if c.implication == "prod" else 1
         self.acc_stage = self._accumulator_stage()
+        #: accumulator widths: the config's for centroid / mom (validated against the
+        #: bounds); som / lom hold a sample point in ``num`` and the peak aggregate
+        y_bits = max(f.width for f in c.output_formats)
+        self.aggregate_bits = max(1, int(c.aggregate_bound).bit_length())
+        if c.defuzz in ("som", "lom"):
+            self.numerator_bits, self.denominator_bits = y_bits + 1, 1
+        else:
+            self.numerator_bits = c.numerator_bits
+            self.denominator_bits = c.denominator_bits
         # input accepted (clock 0) -> W buffer after wstage clocks -> engine start next clock
         # -> B issues -> accumulator after acc_stage more -> take -> divider -> load -> valid
         wstage = FE_LEAD + self.front_end.steps + 1

@@ -29,6 +29,9 @@ pytestmark = pytest.mark.sim
 CORES = [
     ("min", "sum", "centroid"),
     ("prod", "sum", "centroid"),
+    ("prod", "sum", "mom"),
+    ("prod", "max", "som"),
+    ("min", "sum", "lom"),
 ]
 
 
