@@ -26,6 +26,12 @@ ready->valid path).
 Initiation interval: ``max(B, q_bits + 3, steps + 3)`` (engine, divider, front end; the
 front end is sized not to be the largest); ``latency`` is the first inference's
 input-to-output clock count.
+
+Options (docs/fixed-point.md, "Hardware notes"): prod implication multiplies per lane slot;
+sum aggregation adds in the lanes (and in the front end's group registers for prod, or one
+group per rule for min); mom / som / lom replace the num / den chain by a chain of
+``(peak, y, count)`` summaries (:func:`merge_extrema`); the bisector runs the samples twice
+(``2B`` issues) and finds the crossing at the accumulator stage.
 """
 
 from __future__ import annotations
@@ -128,6 +134,7 @@ class _Engine:
     t: Staged
     start: Staged
     n_flags: int
+    pass1: Staged
 
 
 @dataclass
@@ -266,6 +273,17 @@ class _LaneBuilder:
             den = Staged(pe.reg(dsum, name=f"lden_b{b}_l{lane}"), st + 1, f"lden{b}")
         return num, den
 
+    def engine_lanes(self, b: int, per_lane) -> list[tuple[Staged, Staged]]:
+        """Bisector (D1): per active lane, in sample order, its ``(agg, y)`` of the issue."""
+        y_fmt = self.c.output_formats[self.plan.bases[b]]
+        out = []
+        for lane, (gids, mems, ys) in enumerate(per_lane):
+            if gids:  # a lane without sets has agg == 0: it never holds the crossing
+                skew = len(out)
+                agg_s = self.aggregate(b, lane, gids, mems, skew)
+                out.append((agg_s, self.lane_y(lane, ys, y_fmt, skew)))
+        return out
+
     def engine_extrema(self, b: int, per_lane) -> tuple[Staged, Staged, Staged]:
         """Engine ``b``'s per-issue terms for mom / som / lom (D2-D4): the lanes' samples
         merged by :func:`merge_extrema` in a chain (lane s in stage base + s, one register
@@ -344,6 +362,9 @@ class FuzzyCentroidCore(wiring.Component):
         for b, per_lane in enumerate(self.plan.lanes):
             if self.constants.defuzz == "centroid":
                 num, den = lanes.engine_sums(b, per_lane)
+            elif self.constants.defuzz == "bisector":
+                peak_terms.append(lanes.engine_lanes(b, per_lane))
+                continue
             else:
                 peak, num, den = lanes.engine_extrema(b, per_lane)
                 peak_terms.append(peak)
@@ -368,14 +389,25 @@ class FuzzyCentroidCore(wiring.Component):
         # (can_start -> i.ready -> front-end enables) does not wait for a comparator
         t_last = Signal(init=block == 1)
         t_first = Signal(init=1)
-        last_issue = issuing & t_last
+        two_pass = self.plan.passes == 2
+        pass1 = Signal()  # bisector: the second pass over the samples (same W registers)
+        last_issue = issuing & t_last & (pass1 if two_pass else 1)
         can_start = (~issuing | last_issue) & wbuf_valid
         m.d.comb += take_w.eq(eng_en & can_start)
         with m.If(eng_en):
             with m.If(issuing):
                 m.d.sync += [t.eq(t + 1), t_last.eq(t == block - 2), t_first.eq(0)]
+                if two_pass:
+                    with m.If(t_last & ~pass1):
+                        m.d.sync += [pass1.eq(1), t.eq(0), t_last.eq(block == 1)]
                 with m.If(last_issue):
-                    m.d.sync += [issuing.eq(0), t.eq(0), t_last.eq(block == 1), t_first.eq(1)]
+                    m.d.sync += [
+                        issuing.eq(0),
+                        t.eq(0),
+                        t_last.eq(block == 1),
+                        t_first.eq(1),
+                        pass1.eq(0),
+                    ]
             with m.If(can_start):
                 m.d.sync += [
                     issuing.eq(1),
@@ -383,6 +415,7 @@ class FuzzyCentroidCore(wiring.Component):
                     t_last.eq(block == 1),
                     t_first.eq(1),
                     f_eng.eq(wflags),
+                    pass1.eq(0),
                 ]
                 m.d.sync += [w_eng[g].eq(wbuf[g]) for g in range(n_groups)]
         return _Engine(
@@ -395,6 +428,7 @@ class FuzzyCentroidCore(wiring.Component):
             t=Staged(t, 0, "t"),
             start=Staged(issuing & t_first, 0, "start"),
             n_flags=len(wflags),
+            pass1=Staged(pass1, 0, "pass1"),
         )
 
     def _accumulate(
@@ -404,8 +438,12 @@ class FuzzyCentroidCore(wiring.Component):
         while a finished sum waits for a busy divider (``take`` hands it over)."""
         c, plan = self.constants, self.plan
         pe, eng_en = eng.pe, eng.en
-        acc_stage = max([x.stage for x in num_terms + den_terms + peak_terms] + [1])
-        extrema = c.defuzz != "centroid"
+        bisector = c.defuzz == "bisector"
+        extrema = c.defuzz in ("mom", "som", "lom")
+        if bisector:  # per lane (agg, y) pairs, taken at the centroid's accumulator stage
+            acc_stage = plan.acc_stage
+        else:
+            acc_stage = max([x.stage for x in num_terms + den_terms + peak_terms] + [1])
         # the control bits must be reset (mid-stream reset drains the engine)
         ctl = eng.ctl0.value
         for k in range(acc_stage):
@@ -437,10 +475,16 @@ class FuzzyCentroidCore(wiring.Component):
         with m.If(take):
             m.d.sync += acc_done.eq(0)
         # (delay registers must be created outside the conditional block below)
-        aligned = [
-            (pe.at(num_terms[b], acc_stage), pe.at(den_terms[b], acc_stage))
-            for b in range(len(plan.bases))
-        ]
+        if bisector:
+            self._accumulate_bisector(
+                m, eng, peak_terms, acc_stage, (valid_a, first_a), acc_num, acc_den
+            )
+            aligned = []
+        else:
+            aligned = [
+                (pe.at(num_terms[b], acc_stage), pe.at(den_terms[b], acc_stage))
+                for b in range(len(plan.bases))
+            ]
         peaks = [pe.at(peak_terms[b], acc_stage) for b in range(len(acc_peak))]
         with m.If(eng_en & valid_a):
             for b, (nt, dt) in enumerate(aligned):
@@ -471,6 +515,54 @@ class FuzzyCentroidCore(wiring.Component):
             )
         return _Accumulated(acc_num, acc_den, acc_flags, take, div_busy, acc_peak)
 
+    def _accumulate_bisector(self, m, eng, lanes_of, acc_stage, ctl, acc_num, acc_den):
+        """D1 at the accumulator stage. Pass 0: per lane its total ``L_l`` and ``T = Σ L_l``
+        (``acc_den``). Pass 1: per lane the running prefix ``p_l``; sample ``(l, t)`` is the
+        crossing when ``P = Σ_{l'<l} L_l' + p_l + agg`` has ``2P >= T`` and ``2(P - agg) < T``
+        (exactly one sample when ``T > 0``, none when 0), ``acc_num = Σ crossing * y``."""
+        c, pe = self.constants, eng.pe
+        valid_a, first = ctl
+        pass_a = pe.at(eng.pass1, acc_stage)
+        for b, pairs in enumerate(lanes_of):
+            vals = [(pe.at(a, acc_stage), pe.at(y, acc_stage)) for a, y in pairs]
+            if not vals:
+                with m.If(eng.en & valid_a):
+                    m.d.sync += [acc_num[b].eq(0), acc_den[b].eq(0)]
+                continue
+            totals = [
+                Signal(c.denominator_bits, name=f"bis_total{b}_{k}", reset_less=True)
+                for k in range(len(vals))
+            ]
+            prefix = [
+                Signal(c.denominator_bits, name=f"bis_prefix{b}_{k}", reset_less=True)
+                for k in range(len(vals))
+            ]
+            whole = acc_den[b]
+            hits = []
+            offset = Const(0, 1)
+            for k, (a, y) in enumerate(vals):
+                before = offset + prefix[k]  # P - agg
+                hit = ((before + a) << 1 >= whole) & ((before << 1) < whole)
+                hits.append(Mux(hit, y, 0))
+                offset = offset + totals[k]
+            picked = hits[0]
+            for h in hits[1:]:
+                picked = picked + h
+            issue_sum = vals[0][0]
+            for a, _y in vals[1:]:
+                issue_sum = issue_sum + a
+            with m.If(eng.en & valid_a):
+                with m.If(pass_a):
+                    m.d.sync += acc_num[b].eq(acc_num[b] + picked)
+                    m.d.sync += [p.eq(p + a) for p, (a, _y) in zip(prefix, vals, strict=True)]
+                with m.Else():
+                    m.d.sync += [acc_num[b].eq(0), acc_den[b].eq(Mux(first, 0, whole) + issue_sum)]
+                    m.d.sync += [p.eq(0) for p in prefix]
+                    m.d.sync += [
+                        tot.eq(Mux(first, 0, tot) + a)
+                        for tot, (a, _y) in zip(totals, vals, strict=True)
+                    ]
+
     def _divide_and_output(self, m: Module, acc: _Accumulated) -> None:
         """One sequential divider per engine (|num| / den), then per output sign, clamp or
         midpoint into the output register; ``o.valid`` is a register."""
@@ -495,7 +587,10 @@ class FuzzyCentroidCore(wiring.Component):
             # centroid, mom: num / den; som / lom: the chosen sample point, divided by 1
             # (the divider is kept so the schedule is the centroid's); empty: D5 / C12
             divisor = acc_den[b] if c.defuzz in ("centroid", "mom") else Const(1, 1)
-            empty = acc_den[b] == 0 if c.defuzz == "centroid" else acc.peak[b] == 0
+            if c.defuzz in ("centroid", "bisector"):
+                empty = acc_den[b] == 0
+            else:
+                empty = acc.peak[b] == 0
             m.d.comb += [div.start.eq(take), div.n.eq(mag), div.d.eq(divisor)]
             with m.If(take):
                 m.d.sync += [nb.eq(n_neg), zb.eq(empty)]

@@ -59,10 +59,16 @@ def check_supported(c) -> None:
         raise ConfigError(
             f"{c.config_name}: and: the RTL implements and = 'min' only, not {c.and_method!r}"
         )
-    if c.architecture == "centroid" and c.defuzz not in ("centroid", "mom", "som", "lom"):
+    if c.architecture == "centroid" and c.defuzz not in (
+        "centroid",
+        "bisector",
+        "mom",
+        "som",
+        "lom",
+    ):
         raise ConfigError(
-            f"{c.config_name}: defuzz: the centroid RTL implements "
-            f"defuzz = 'centroid', 'mom', 'som', 'lom', not {c.defuzz!r}"
+            f"{c.config_name}: defuzz: the centroid RTL implements centroid, bisector, "
+            f"mom, som and lom, not {c.defuzz!r}"
         )
 
 

@@ -400,7 +400,11 @@ class CentroidPlan:
         self.q_bits = max(1, biggest.bit_length())
         #: engine + divider initiation interval (RoundBitDivider: q_bits + 1 clocks,
         #: + take + load); the front end gets the rest: FE_LEAD + steps + 1 <= it
-        self.engine_ii = max(self.block, self.q_bits + 3)
+        #: issues per inference: B, or 2B for the bisector (pass 0 sums the aggregate, pass 1
+        #: recomputes it and finds where its running sum passes half the total, D1)
+        self.passes = 2 if c.defuzz == "bisector" else 1
+        self.issues = self.block * self.passes
+        self.engine_ii = max(self.issues, self.q_bits + 3)
         self.front_end = FrontEndPlan(c, self.groups, self.engine_ii - FE_LEAD - 1)
         #: RoundBitDivider: q_bits + 1 clocks
         self.divider_cycles = self.q_bits + 1
@@ -420,7 +424,9 @@ class CentroidPlan:
         #: bounds); som / lom hold a sample point in ``num`` and the peak aggregate
         y_bits = max(f.width for f in c.output_formats)
         self.aggregate_bits = max(1, int(c.aggregate_bound).bit_length())
-        if c.defuzz in ("som", "lom"):
+        if c.defuzz == "bisector":  # num: the one sample point where the sum passes half
+            self.numerator_bits, self.denominator_bits = y_bits + 1, c.denominator_bits
+        elif c.defuzz in ("som", "lom"):
             self.numerator_bits, self.denominator_bits = y_bits + 1, 1
         else:
             self.numerator_bits = c.numerator_bits
@@ -429,10 +435,10 @@ class CentroidPlan:
         # -> B issues -> accumulator after acc_stage more -> take -> divider -> load -> valid
         wstage = FE_LEAD + self.front_end.steps + 1
         self.latency = (
-            wstage + 1 + (self.block - 1) + self.acc_stage + 1 + 1 + self.divider_cycles + 1
+            wstage + 1 + (self.issues - 1) + self.acc_stage + 1 + 1 + self.divider_cycles + 1
         )
         # front end: input -> W buffer (wstage clocks), the next input is taken with it
-        self.ii = max(self.block, self.divider_cycles + 2, wstage)
+        self.ii = max(self.issues, self.divider_cycles + 2, wstage)
 
     def _accumulator_stage(self) -> int:
         """Engine stage in which the last lane's num / den terms reach the accumulators.

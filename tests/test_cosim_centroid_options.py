@@ -32,6 +32,7 @@ CORES = [
     ("prod", "sum", "mom"),
     ("prod", "max", "som"),
     ("min", "sum", "lom"),
+    ("min", "max", "bisector"),
 ]
 
 
