@@ -31,7 +31,10 @@ Public API
     - centroid: ``samples`` (M), ``lanes``, ``sample_raw[o]`` int64 ``(M,)`` sample points,
       ``sample_membership[o]`` int64 ``(M, n_sets_o)`` in the strength format;
     - ``numerator_bits`` (signed), ``denominator_bits`` (unsigned), and the exact worst cases
-      ``numerator_bound[o]``, ``denominator_bound`` they were checked against.
+      ``numerator_bound[o]``, ``denominator_bound`` they were checked against;
+    - ``aggregation`` (``"max"`` | ``"sum"``), ``defuzz`` (centroid architecture: ``centroid``,
+      ``bisector``, ``mom``, ``som``, ``lom``) and ``aggregate_bound`` (worst case of one
+      sample of the aggregate: ``ONE`` for max, more for sum, which is widened, not clipped).
 
     Helpers: ``constants.rules_for(o, s)`` (rules whose consequent for output ``o`` is set
     ``s``: the inputs of one max tree / one partial sum).
