@@ -26,6 +26,12 @@ ready->valid path).
 Initiation interval: ``max(B, q_bits + 3, steps + 3)`` (engine, divider, front end; the
 front end is sized not to be the largest); ``latency`` is the first inference's
 input-to-output clock count.
+
+Options (docs/fixed-point.md, "Hardware notes"): prod implication multiplies per lane slot;
+sum aggregation adds in the lanes (and in the front end's group registers for prod, or one
+group per rule for min); mom / som / lom replace the num / den chain by a chain of
+``(peak, y, count)`` summaries (:func:`merge_extrema`); the bisector runs the samples twice
+(``2B`` issues) and finds the crossing at the accumulator stage.
 """
 
 from __future__ import annotations
@@ -63,6 +69,10 @@ def const_table(values: list[int], index: Value, n: int) -> Value:
         word = sum(1 << k for k, v in enumerate(values) if (v >> b) & 1)
         bits.append(Const(word, max(1, len(values))).bit_select(index, 1))
     return Cat(*bits)
+
+
+def _add(a, b):
+    return a + b
 
 
 def mux_tree(options: list, sel: Value) -> Value:
@@ -126,6 +136,7 @@ class _Engine:
     t: Staged
     start: Staged
     n_flags: int
+    pass1: Staged
 
 
 @dataclass
@@ -138,6 +149,7 @@ class _Accumulated:
     flags: Signal
     take: Signal
     div_busy: Signal
+    peak: list
 
 
 class _LaneBuilder:
@@ -152,6 +164,7 @@ class _LaneBuilder:
     def __init__(self, m: Module, c, plan, eng: _Engine):
         self.m, self.c, self.plan, self.eng = m, c, plan, eng
         self.g_width = c.strength_format.width
+        self.g_frac = c.strength_format.frac_bits
         self.block = plan.block
         self._w_copies: dict[tuple[int, int], Value] = {}
         # sample points: one ROM per distinct (y column, skew), shared by the engines (the
@@ -166,7 +179,7 @@ class _LaneBuilder:
             return eng.pe.at(eng.w0[g], stage)
         if (g, stage) not in self._w_copies:
             pulse = eng.pe.at(eng.start, stage - 1)
-            reg = Signal(self.g_width, name=f"weng{g}_c{stage}", reset_less=True)
+            reg = Signal(self.plan.group_widths[g], name=f"weng{g}_c{stage}", reset_less=True)
             with m.If(eng.en & pulse):
                 m.d.sync += reg.eq(eng.w_eng[g])
             self._w_copies[(g, stage)] = reg
@@ -220,11 +233,20 @@ class _LaneBuilder:
             mu_q = word[:g_width]
             w_opts = [self.w_at(gids[q + o], skew + 2) for o in range(n_opt)]
             w_q = mux_tree(w_opts, word[g_width:]) if n_opt > 1 else w_opts[0]
-            v = Staged(min_value(w_q, mu_q), skew + 2, f"vmin_b{b}_l{lane}_{q}")
+            if self.c.implication == "prod":  # C7'' / C7s: DSP48E1 multiply (MREG), round
+                prod = pe.stage(Staged(w_q * mu_q, skew + 2, f"vprod_b{b}_l{lane}_{q}"))
+                v = Staged(
+                    round_shift(prod.value, self.g_frac, self.c.rounding.implication),
+                    prod.stage,
+                    f"vimp_b{b}_l{lane}_{q}",
+                )
+            else:
+                v = Staged(min_value(w_q, mu_q), skew + 2, f"vmin_b{b}_l{lane}_{q}")
             mins.append(pe.stage(v))
         if len(mins) == 1:
             return mins[0]
-        return pe.tree(mins, max_value, name=f"agg_b{b}_l{lane}", levels_per_stage=1)
+        op = max_value if self.c.aggregation == "max" else _add  # C8' / C8s
+        return pe.tree(mins, op, name=f"agg_b{b}_l{lane}", levels_per_stage=1)
 
     def engine_sums(self, b: int, per_lane) -> tuple[Staged, Staged]:
         """Engine ``b``'s per-issue terms: ``Σ_lanes agg * y`` (num) and ``Σ_lanes agg``
@@ -252,6 +274,63 @@ class _LaneBuilder:
             dsum = a if den is None else a + den.value  # den: stage st
             den = Staged(pe.reg(dsum, name=f"lden_b{b}_l{lane}"), st + 1, f"lden{b}")
         return num, den
+
+    def engine_lanes(self, b: int, per_lane) -> list[tuple[Staged, Staged]]:
+        """Bisector (D1): per active lane, in sample order, its ``(agg, y)`` of the issue."""
+        y_fmt = self.c.output_formats[self.plan.bases[b]]
+        out = []
+        for lane, (gids, mems, ys) in enumerate(per_lane):
+            if gids:  # a lane without sets has agg == 0: it never holds the crossing
+                skew = len(out)
+                agg_s = self.aggregate(b, lane, gids, mems, skew)
+                out.append((agg_s, self.lane_y(lane, ys, y_fmt, skew)))
+        return out
+
+    def engine_extrema(self, b: int, per_lane) -> tuple[Staged, Staged, Staged]:
+        """Engine ``b``'s per-issue terms for mom / som / lom (D2-D4): the lanes' samples
+        merged by :func:`merge_extrema` in a chain (lane s in stage base + s, one register
+        per lane, one more at the end so the terms reach the centroid's accumulator stage).
+        Returns ``(peak, num, den)``: the largest aggregate, then mom: the sum of ``y`` and
+        the count of the samples reaching it; som / lom: the smallest / largest such ``y``."""
+        pe, dz = self.eng.pe, self.c.defuzz
+        y_fmt = self.c.output_formats[self.plan.bases[b]]
+        entries = []
+        for lane, (gids, mems, ys) in enumerate(per_lane):
+            if not gids:  # agg == 0 there: never above a fired maximum, and if nothing
+                continue  # fired the output is the midpoint anyway
+            skew = len(entries)
+            agg_s = self.aggregate(b, lane, gids, mems, skew)
+            entries.append((lane, skew, agg_s, self.lane_y(lane, ys, y_fmt, skew)))
+        if not entries:
+            zero = Staged(Const(0, 1), 0, f"lx{b}")
+            return zero, zero, zero
+        base = max(agg_s.stage - skew for _, skew, agg_s, _ in entries)
+        state = None
+        for lane, skew, agg_s, y_rom in entries:
+            st = base + skew
+            term = (pe.at(agg_s, st), pe.at(y_rom, st), Const(1, 1))
+            if state is not None:
+                term = merge_extrema(state, term, dz)
+            state = tuple(
+                pe.reg(v, name=f"lx{k}_b{b}_l{lane}") for k, v in enumerate(term)
+            )  # stage st + 1
+        last = base + entries[-1][1] + 1
+        state = tuple(pe.reg(v, name=f"lx{k}_b{b}_out") for k, v in enumerate(state))
+        return tuple(Staged(v, last + 1, f"lx{k}_{b}") for k, v in enumerate(state))
+
+
+def merge_extrema(left, right, defuzz: str):
+    """Merge two ``(peak, y, count)`` summaries of disjoint sample sets (D2-D4): the larger
+    peak; mom: the sums of ``y`` and of the counts of the sides reaching it; som / lom: the
+    smaller / larger ``y`` of those sides (``y`` is non-decreasing in ``k``, so this is the
+    first / last maximiser whatever order the samples come in)."""
+    (a1, n1, d1), (a2, n2, d2) = left, right
+    peak = max_value(a1, a2)
+    e1, e2 = a1 >= a2, a2 >= a1
+    if defuzz == "mom":
+        return peak, Mux(e1, n1, 0) + Mux(e2, n2, 0), Mux(e1, d1, 0) + Mux(e2, d2, 0)
+    pick = min_value(n1, n2) if defuzz == "som" else max_value(n1, n2)
+    return peak, Mux(e1 & e2, pick, Mux(e1, n1, n2)), Const(1, 1)
 
 
 class FuzzyCentroidCore(wiring.Component):
@@ -281,38 +360,56 @@ class FuzzyCentroidCore(wiring.Component):
         wbuf, wflags, wbuf_valid = self._front_end(m, take_w)
         eng = self._engine_issue(m, take_w, wbuf, wflags, wbuf_valid)
         lanes = _LaneBuilder(m, self.constants, self.plan, eng)
-        num_terms, den_terms = [], []
+        num_terms, den_terms, peak_terms = [], [], []
         for b, per_lane in enumerate(self.plan.lanes):
-            num, den = lanes.engine_sums(b, per_lane)
+            if self.constants.defuzz == "centroid":
+                num, den = lanes.engine_sums(b, per_lane)
+            elif self.constants.defuzz == "bisector":
+                peak_terms.append(lanes.engine_lanes(b, per_lane))
+                continue
+            else:
+                peak, num, den = lanes.engine_extrema(b, per_lane)
+                peak_terms.append(peak)
             num_terms.append(num)
             den_terms.append(den)
-        acc = self._accumulate(m, eng, num_terms, den_terms)
+        acc = self._accumulate(m, eng, num_terms, den_terms, peak_terms)
         self._divide_and_output(m, acc)
 
     def _engine_issue(self, m: Module, take_w, wbuf, wflags, wbuf_valid) -> _Engine:
         """The engine's issue counter: takes the W buffer when free (``take_w``), then issues
         ``t = 0 .. B-1`` (one sample per lane a clock) with the W registers held."""
-        g_width = self.constants.strength_format.width
+        widths = self.plan.group_widths
         block = self.plan.block
         n_groups = len(wbuf)
         eng_en = Signal()
         pe = Pipeline(m, eng_en)
         issuing = Signal()
         t = Signal(range(max(block, 2)))
-        w_eng = [Signal(g_width, name=f"w_eng{g}", reset_less=True) for g in range(n_groups)]
+        w_eng = [Signal(widths[g], name=f"w_eng{g}", reset_less=True) for g in range(n_groups)]
         f_eng = Signal(len(wflags), reset_less=True)
         # t_last / t_first are registers (t == B-1 / t == 0), so that the handshake
         # (can_start -> i.ready -> front-end enables) does not wait for a comparator
         t_last = Signal(init=block == 1)
         t_first = Signal(init=1)
-        last_issue = issuing & t_last
+        two_pass = self.plan.passes == 2
+        pass1 = Signal()  # bisector: the second pass over the samples (same W registers)
+        last_issue = issuing & t_last & (pass1 if two_pass else 1)
         can_start = (~issuing | last_issue) & wbuf_valid
         m.d.comb += take_w.eq(eng_en & can_start)
         with m.If(eng_en):
             with m.If(issuing):
                 m.d.sync += [t.eq(t + 1), t_last.eq(t == block - 2), t_first.eq(0)]
+                if two_pass:
+                    with m.If(t_last & ~pass1):
+                        m.d.sync += [pass1.eq(1), t.eq(0), t_last.eq(block == 1)]
                 with m.If(last_issue):
-                    m.d.sync += [issuing.eq(0), t.eq(0), t_last.eq(block == 1), t_first.eq(1)]
+                    m.d.sync += [
+                        issuing.eq(0),
+                        t.eq(0),
+                        t_last.eq(block == 1),
+                        t_first.eq(1),
+                        pass1.eq(0),
+                    ]
             with m.If(can_start):
                 m.d.sync += [
                     issuing.eq(1),
@@ -320,6 +417,7 @@ class FuzzyCentroidCore(wiring.Component):
                     t_last.eq(block == 1),
                     t_first.eq(1),
                     f_eng.eq(wflags),
+                    pass1.eq(0),
                 ]
                 m.d.sync += [w_eng[g].eq(wbuf[g]) for g in range(n_groups)]
         return _Engine(
@@ -332,14 +430,22 @@ class FuzzyCentroidCore(wiring.Component):
             t=Staged(t, 0, "t"),
             start=Staged(issuing & t_first, 0, "start"),
             n_flags=len(wflags),
+            pass1=Staged(pass1, 0, "pass1"),
         )
 
-    def _accumulate(self, m: Module, eng: _Engine, num_terms, den_terms) -> _Accumulated:
+    def _accumulate(
+        self, m: Module, eng: _Engine, num_terms, den_terms, peak_terms
+    ) -> _Accumulated:
         """Per engine, Σ over the B issues of the lanes' num / den terms; the engine stalls
         while a finished sum waits for a busy divider (``take`` hands it over)."""
         c, plan = self.constants, self.plan
         pe, eng_en = eng.pe, eng.en
-        acc_stage = max([x.stage for x in num_terms + den_terms] + [1])
+        bisector = c.defuzz == "bisector"
+        extrema = c.defuzz in ("mom", "som", "lom")
+        if bisector:  # per lane (agg, y) pairs, taken at the centroid's accumulator stage
+            acc_stage = plan.acc_stage
+        else:
+            acc_stage = max([x.stage for x in num_terms + den_terms + peak_terms] + [1])
         # the control bits must be reset (mid-stream reset drains the engine)
         ctl = eng.ctl0.value
         for k in range(acc_stage):
@@ -351,12 +457,16 @@ class FuzzyCentroidCore(wiring.Component):
         flags_a = pe.at(eng.flags0, acc_stage)
 
         acc_num = [
-            Signal(signed(c.numerator_bits), name=f"acc_num{b}", reset_less=True)
+            Signal(signed(plan.numerator_bits), name=f"acc_num{b}", reset_less=True)
             for b in range(len(plan.bases))
         ]
         acc_den = [
-            Signal(unsigned(c.denominator_bits), name=f"acc_den{b}", reset_less=True)
+            Signal(unsigned(plan.denominator_bits), name=f"acc_den{b}", reset_less=True)
             for b in range(len(plan.bases))
+        ]
+        acc_peak = [
+            Signal(unsigned(plan.aggregate_bits), name=f"acc_peak{b}", reset_less=True)
+            for b in range(len(plan.bases) if extrema else 0)
         ]
         acc_flags = Signal(eng.n_flags, reset_less=True)
         acc_done = Signal()
@@ -367,12 +477,33 @@ class FuzzyCentroidCore(wiring.Component):
         with m.If(take):
             m.d.sync += acc_done.eq(0)
         # (delay registers must be created outside the conditional block below)
-        aligned = [
-            (pe.at(num_terms[b], acc_stage), pe.at(den_terms[b], acc_stage))
-            for b in range(len(plan.bases))
-        ]
+        if bisector:
+            self._accumulate_bisector(
+                m, eng, peak_terms, acc_stage, (valid_a, first_a), acc_num, acc_den
+            )
+            aligned = []
+        else:
+            aligned = [
+                (pe.at(num_terms[b], acc_stage), pe.at(den_terms[b], acc_stage))
+                for b in range(len(plan.bases))
+            ]
+        peaks = [pe.at(peak_terms[b], acc_stage) for b in range(len(acc_peak))]
         with m.If(eng_en & valid_a):
             for b, (nt, dt) in enumerate(aligned):
+                if extrema:  # D2-D4: merge the issue's summary into the running one
+                    merged = merge_extrema(
+                        (acc_peak[b], acc_num[b], acc_den[b]), (peaks[b], nt, dt), c.defuzz
+                    )
+                    m.d.sync += [
+                        reg.eq(Mux(first_a, new, old))
+                        for reg, new, old in zip(
+                            (acc_peak[b], acc_num[b], acc_den[b]),
+                            (peaks[b], nt, dt),
+                            merged,
+                            strict=True,
+                        )
+                    ]
+                    continue
                 m.d.sync += [
                     # (first: 0 + term; the mask folds into the adder's LUTs)
                     acc_num[b].eq(Mux(first_a, 0, acc_num[b]) + nt),
@@ -384,7 +515,55 @@ class FuzzyCentroidCore(wiring.Component):
             raise AssertionError(
                 f"centroid core: accumulator stage {acc_stage}, plan {plan.acc_stage}"
             )
-        return _Accumulated(acc_num, acc_den, acc_flags, take, div_busy)
+        return _Accumulated(acc_num, acc_den, acc_flags, take, div_busy, acc_peak)
+
+    def _accumulate_bisector(self, m, eng, lanes_of, acc_stage, ctl, acc_num, acc_den):
+        """D1 at the accumulator stage. Pass 0: per lane its total ``L_l`` and ``T = Σ L_l``
+        (``acc_den``). Pass 1: per lane the running prefix ``p_l``; sample ``(l, t)`` is the
+        crossing when ``P = Σ_{l'<l} L_l' + p_l + agg`` has ``2P >= T`` and ``2(P - agg) < T``
+        (exactly one sample when ``T > 0``, none when 0), ``acc_num = Σ crossing * y``."""
+        c, pe = self.constants, eng.pe
+        valid_a, first = ctl
+        pass_a = pe.at(eng.pass1, acc_stage)
+        for b, pairs in enumerate(lanes_of):
+            vals = [(pe.at(a, acc_stage), pe.at(y, acc_stage)) for a, y in pairs]
+            if not vals:
+                with m.If(eng.en & valid_a):
+                    m.d.sync += [acc_num[b].eq(0), acc_den[b].eq(0)]
+                continue
+            totals = [
+                Signal(c.denominator_bits, name=f"bis_total{b}_{k}", reset_less=True)
+                for k in range(len(vals))
+            ]
+            prefix = [
+                Signal(c.denominator_bits, name=f"bis_prefix{b}_{k}", reset_less=True)
+                for k in range(len(vals))
+            ]
+            whole = acc_den[b]
+            hits = []
+            offset = Const(0, 1)
+            for k, (a, y) in enumerate(vals):
+                before = offset + prefix[k]  # P - agg
+                hit = ((before + a) << 1 >= whole) & ((before << 1) < whole)
+                hits.append(Mux(hit, y, 0))
+                offset = offset + totals[k]
+            picked = hits[0]
+            for h in hits[1:]:
+                picked = picked + h
+            issue_sum = vals[0][0]
+            for a, _y in vals[1:]:
+                issue_sum = issue_sum + a
+            with m.If(eng.en & valid_a):
+                with m.If(pass_a):
+                    m.d.sync += acc_num[b].eq(acc_num[b] + picked)
+                    m.d.sync += [p.eq(p + a) for p, (a, _y) in zip(prefix, vals, strict=True)]
+                with m.Else():
+                    m.d.sync += [acc_num[b].eq(0), acc_den[b].eq(Mux(first, 0, whole) + issue_sum)]
+                    m.d.sync += [p.eq(0) for p in prefix]
+                    m.d.sync += [
+                        tot.eq(Mux(first, 0, tot) + a)
+                        for tot, (a, _y) in zip(totals, vals, strict=True)
+                    ]
 
     def _divide_and_output(self, m: Module, acc: _Accumulated) -> None:
         """One sequential divider per engine (|num| / den), then per output sign, clamp or
@@ -404,12 +583,19 @@ class FuzzyCentroidCore(wiring.Component):
             m.submodules[f"div{b}"] = div
             n_neg = acc_num[b][-1]
             # |num| = (num ^ sign) + sign: one LUT per bit in the carry chain
-            mag = (acc_num[b].as_unsigned() ^ n_neg.replicate(c.numerator_bits)) + n_neg
+            mag = (acc_num[b].as_unsigned() ^ n_neg.replicate(len(acc_num[b]))) + n_neg
             nb = Signal(name=f"div_neg{b}", reset_less=True)
             zb = Signal(name=f"div_zero{b}", reset_less=True)
-            m.d.comb += [div.start.eq(take), div.n.eq(mag), div.d.eq(acc_den[b])]
+            # centroid, mom: num / den; som / lom: the chosen sample point, divided by 1
+            # (the divider is kept so the schedule is the centroid's); empty: D5 / C12
+            divisor = acc_den[b] if c.defuzz in ("centroid", "mom") else Const(1, 1)
+            if c.defuzz in ("centroid", "bisector"):
+                empty = acc_den[b] == 0
+            else:
+                empty = acc.peak[b] == 0
+            m.d.comb += [div.start.eq(take), div.n.eq(mag), div.d.eq(divisor)]
             with m.If(take):
-                m.d.sync += [nb.eq(n_neg), zb.eq(acc_den[b] == 0)]
+                m.d.sync += [nb.eq(n_neg), zb.eq(empty)]
             divs.append(div)
             neg.append(nb)
             zero.append(zb)
@@ -693,11 +879,14 @@ class FuzzyCentroidCore(wiring.Component):
         steps, slots = fe.steps, fe.slots
         g_width = self.constants.strength_format.width
         accept, upd = ctl.accept, ctl.upd
-        w_regs = [Signal(g_width, name=f"w_g{g}", reset_less=True) for g in range(fe.n_groups)]
+        w_regs = [
+            Signal(self.plan.group_widths[g], name=f"w_g{g}", reset_less=True)
+            for g in range(fe.n_groups)
+        ]
         # one strength per step and few steps (sparse): W_g is 0 or the strength of an
         # earlier step, so "s > W_g" is "s beats that step": steps - 1 comparators shared
         # by all groups (each group keeps the step of its maximum) instead of one per group
-        rank = slots == 1 and 1 < steps <= 4
+        rank = slots == 1 and 1 < steps <= 4 and not self.plan.group_sum
         if rank:
             beats = []
             for k in range(steps - 1):
@@ -718,6 +907,16 @@ class FuzzyCentroidCore(wiring.Component):
                     m.d.sync += [w_g.eq(0), seen.eq(0)]
                 with m.Elif(upd & ce):
                     m.d.sync += [w_g.eq(s_reg[0]), best.eq(t_d), seen.eq(1)]
+                continue
+            if self.plan.group_sum:  # C6s: W_g <= W_g + the step's strengths of g's rules
+                added = [Mux(hit, s_reg[j], 0) for hit, j in zip(h.hits[g], js, strict=True)]
+                total = added[0]
+                for other in added[1:]:
+                    total = total + other
+                with m.If(accept):
+                    m.d.sync += w_g.eq(0)
+                with m.Elif(upd & Cat(*h.hits[g]).any()):
+                    m.d.sync += w_g.eq(w_g + total)
                 continue
             if len(js) == 1:
                 cand, ce = s_reg[js[0]], h.hits[g][0]

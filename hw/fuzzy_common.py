@@ -59,13 +59,20 @@ def check_supported(c) -> None:
     """Refuse what the RTL does not implement yet (one line, the field and the reason).
 
     The rule front end (min / prod AND, OR max / probor, NOT, weights) is built for both
-    architectures since issue 17."""
+    architectures, and the centroid back end takes min / prod implication, max / sum
+    aggregation and every Mamdani defuzzifier, since issue 17."""
     if c.and_method not in ("min", "prod"):
         raise ConfigError(f"{c.config_name}: and: the RTL has no and = {c.and_method!r}")
-    if c.architecture == "centroid" and c.implication != "min":
+    if c.architecture == "centroid" and c.defuzz not in (
+        "centroid",
+        "bisector",
+        "mom",
+        "som",
+        "lom",
+    ):
         raise ConfigError(
-            f"{c.config_name}: implication: the centroid RTL implements "
-            f"implication = 'min' only, not {c.implication!r}"
+            f"{c.config_name}: defuzz: the centroid RTL implements centroid, bisector, "
+            f"mom, som and lom, not {c.defuzz!r}"
         )
 
 

@@ -21,6 +21,7 @@ __all__ = [
     "FE_LEAD",
     "SparseWindows",
     "sparse_windows",
+    "per_rule_terms",
     "strength_groups",
     "share_pair_sums",
     "tree_stage",
@@ -170,14 +171,22 @@ def sparse_windows(c) -> SparseWindows | None:
     return SparseWindows(c, widths, firsts, rule_at)
 
 
+def per_rule_terms(c) -> bool:
+    """Centroid with sum aggregation and min implication: ``Σ_r min(w_r, T)`` has one term
+    per rule (min does not distribute over the sum), so every rule is its own group."""
+    return c.architecture == "centroid" and c.aggregation == "sum" and c.implication == "min"
+
+
 def strength_groups(c) -> dict[tuple[int, ...], int]:
-    """Distinct non-empty ``rules_for(o, s)`` tuples → group id (first-seen order)."""
+    """Distinct non-empty ``rules_for(o, s)`` tuples → group id (first-seen order); one
+    group ``(r,)`` per rule when :func:`per_rule_terms`."""
     groups: dict[tuple[int, ...], int] = {}
     for o in range(len(c.output_names)):
         for s in sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0}):
             rules = c.rules_for(o, s)
-            if rules not in groups:
-                groups[rules] = len(groups)
+            for key in [(r,) for r in rules] if per_rule_terms(c) else [rules]:
+                if key not in groups:
+                    groups[key] = len(groups)
     return groups
 
 
@@ -421,7 +430,7 @@ class CentroidPlan:
             mirror = (curve[::-1], tuple(-v for v in y[::-1]))
             if key in keys:
                 self.output_base.append((keys[key], 1))
-            elif mirror in keys:
+            elif mirror in keys and c.defuzz in ("centroid", "mom"):  # som(-y) = -lom(y)
                 self.output_base.append((keys[mirror], -1))
             else:
                 keys[key] = len(self.bases)
@@ -443,28 +452,55 @@ class CentroidPlan:
         self.q_bits = max(1, biggest.bit_length())
         #: engine + divider initiation interval (RoundBitDivider: q_bits + 1 clocks,
         #: + take + load); the front end gets the rest: FE_LEAD + steps + 1 <= it
-        self.engine_ii = max(self.block, self.q_bits + 3)
+        #: issues per inference: B, or 2B for the bisector (pass 0 sums the aggregate, pass 1
+        #: recomputes it and finds where its running sum passes half the total, D1)
+        self.passes = 2 if c.defuzz == "bisector" else 1
+        self.issues = self.block * self.passes
+        self.engine_ii = max(self.issues, self.q_bits + 3)
         #: the rule combination's pipeline (prod AND, OR, NOT, weights; 0 for min-AND)
         self.combine = centroid_combine(c)
         fe_extra = self.combine["stages"]
         self.front_end = FrontEndPlan(c, self.groups, self.engine_ii - FE_LEAD - 1 - fe_extra)
         #: RoundBitDivider: q_bits + 1 clocks
         self.divider_cycles = self.q_bits + 1
+        #: group register W_g: a max (or one rule) fits the strength format; the sum of the
+        #: rules of a set (prod implication, sum aggregation, C6s) needs n_g * ONE
+        self.group_sum = c.aggregation == "sum" and not per_rule_terms(c)
+        width = c.strength_format.width
+        self.group_widths = [
+            (len(rules) * c.one_strength).bit_length() if self.group_sum else width
+            for rules in self.groups
+        ]
+        #: implication in the lanes: min (one registered stage) or a DSP multiply (product
+        #: registered, then rounded and registered)
+        self.imp_stages = 2 if c.implication == "prod" else 1
         self.acc_stage = self._accumulator_stage()
+        #: accumulator widths: the config's for centroid / mom (validated against the
+        #: bounds); som / lom hold a sample point in ``num`` and the peak aggregate
+        y_bits = max(f.width for f in c.output_formats)
+        self.aggregate_bits = max(1, int(c.aggregate_bound).bit_length())
+        if c.defuzz == "bisector":  # num: the one sample point where the sum passes half
+            self.numerator_bits, self.denominator_bits = y_bits + 1, c.denominator_bits
+        elif c.defuzz in ("som", "lom"):
+            self.numerator_bits, self.denominator_bits = y_bits + 1, 1
+        else:
+            self.numerator_bits = c.numerator_bits
+            self.denominator_bits = c.denominator_bits
         # input accepted (clock 0) -> W buffer after wstage clocks -> engine start next clock
         # -> B issues -> accumulator after acc_stage more -> take -> divider -> load -> valid
         wstage = FE_LEAD + self.front_end.steps + 1 + fe_extra
         self.latency = (
-            wstage + 1 + (self.block - 1) + self.acc_stage + 1 + 1 + self.divider_cycles + 1
+            wstage + 1 + (self.issues - 1) + self.acc_stage + 1 + 1 + self.divider_cycles + 1
         )
         # front end: input -> W buffer (wstage clocks), the next input is taken with it
-        self.ii = max(self.block, self.divider_cycles + 2, wstage)
+        self.ii = max(self.issues, self.divider_cycles + 2, wstage)
 
     def _accumulator_stage(self) -> int:
         """Engine stage in which the last lane's num / den terms reach the accumulators.
 
         Per active lane (skew s = its rank among the engine's lanes with groups): ROM word
-        registered in s + 2, one ``min`` per slot registered (s + 3), a max tree of one level
+        registered in s + 2, one ``min`` per slot registered (s + 3; prod implication: the
+        product in s + 3, rounded in s + 4), a max (sum aggregation: add) tree of one level
         per stage; lane s enters the post-adder chain in ``base + s`` (num + 2, den + 1).
         """
         stages = [1]
@@ -475,7 +511,8 @@ class CentroidPlan:
                     continue
                 skew = len(aggs)
                 slots, _rows = lane_slots(mems)
-                agg = skew + 3 if slots == 1 else tree_stage([skew + 3] * slots, 1)
+                v = skew + 2 + self.imp_stages
+                agg = v if slots == 1 else tree_stage([v] * slots, 1)
                 aggs.append((skew, agg))
             if not aggs:
                 stages.append(0)
@@ -488,10 +525,15 @@ class CentroidPlan:
     def _curve(self, c, o):
         """Per sample: sorted (group id, membership) of the sets that can contribute."""
         sets = sorted({int(v) for v in c.consequents[:, o].tolist() if v >= 0})
-        group_of = {s: self.groups[c.rules_for(o, s)] for s in sets}
+        if per_rule_terms(c):
+            group_of = {s: [self.groups[(r,)] for r in c.rules_for(o, s)] for s in sets}
+        else:
+            group_of = {s: [self.groups[c.rules_for(o, s)]] for s in sets}
         sm = c.sample_membership[o]
         return tuple(
-            tuple(sorted((group_of[s], int(sm[k, s])) for s in sets if int(sm[k, s]) > 0))
+            tuple(
+                sorted((g, int(sm[k, s])) for s in sets if int(sm[k, s]) > 0 for g in group_of[s])
+            )
             for k in range(sm.shape[0])
         )
 

@@ -36,6 +36,9 @@ Public API
       ``rule_or`` bool ``(n_rules,)`` (an OR over >= 2 antecedents), ``weight_raw`` int64
       ``(n_rules,)`` (membership format; ``2**F`` = weight 1); ``plain_rules`` is True when
       none of them applies (the paper).
+    - ``aggregation`` (``"max"`` | ``"sum"``), ``defuzz`` (centroid architecture: ``centroid``,
+      ``bisector``, ``mom``, ``som``, ``lom``) and ``aggregate_bound`` (worst case of one
+      sample of the aggregate: ``ONE`` for max, more for sum, which is widened, not clipped).
 
     Helpers: ``constants.rules_for(o, s)`` (rules whose consequent for output ``o`` is set
     ``s``: the inputs of one max tree / one partial sum).
