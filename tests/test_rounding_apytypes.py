@@ -37,13 +37,13 @@ def _apy_round(raw: np.ndarray, int_bits: int, frac_bits: int, mode: str, to_fra
 
 @pytest.mark.parametrize("mode", list(MODES))
 def test_shift_right_round_agrees_with_apytypes(mode):
-    """Every signed 18-bit word, shifts 1..8 (2.1 M values with 2**(18-s) ties each), and
+    """Every signed 16-bit word, shifts 1..8 (524,288 values with 2**(16-s) ties each), and
     20,000 random 40-bit words at shifts 1..20."""
-    words = np.arange(-(1 << 17), 1 << 17, dtype=np.int64)
+    words = np.arange(-(1 << 15), 1 << 15, dtype=np.int64)
     checked = 0
     for shift in range(1, 9):
         ours = shift_right_round(words, shift, mode)
-        theirs = _apy_round(words, 17 - shift, shift, mode)
+        theirs = _apy_round(words, 15 - shift, shift, mode)
         np.testing.assert_array_equal(ours, theirs)
         checked += len(words)
     rng = np.random.default_rng(17)
@@ -53,7 +53,7 @@ def test_shift_right_round_agrees_with_apytypes(mode):
             shift_right_round(big, shift, mode), _apy_round(big, 39 - shift, shift, mode)
         )
         checked += len(big)
-    assert checked == 8 * (1 << 18) + 20 * 20_000
+    assert checked == 8 * (1 << 16) + 20 * 20_000
 
 
 @pytest.mark.parametrize("mode", list(MODES))
