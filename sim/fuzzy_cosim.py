@@ -219,12 +219,11 @@ def harness_executable(dut: FuzzyDut, *, build_root: Path | str | None = None) -
 
 
 def harness_workaround_flags(constants) -> tuple[str, ...]:
-    """Verilator 5.048 at -O1 and above miscompiles cores with the general rule front end
-    (prod AND / OR / NOT / weights, ``hw/rule_ops.py``): measured on the 8-bit specs of
-    tests/test_cosim_rule_ops.py, 356 of 512 and 48 of 256 outputs wrong at -O3 (different
-    designs fail with -fno-dfg / -fno-dfg-peephole), 0 at -O0, where Amaranth's own
-    simulator agrees with the golden model. Those cores are verilated at -O0; the plain
-    min-AND cores (the paper's) keep -O3."""
+    """Verilator 5.048's optimiser gave wrong outputs on cores with the general rule front
+    end (prod AND / OR / NOT / weights, ``hw/rule_ops.py``) where -O0 and Amaranth's own
+    simulator agree with the golden model (docs/cosim.md: 48 of 256 at -O3 on one, 356 of
+    512 at -O1..-O3 with -fno-dfg-peephole on another; not root-caused). Those cores are
+    verilated at -O0; the plain min-AND cores (the paper's) keep -O3."""
     from octofuzz.hw.plans import general_front_end
 
     if getattr(constants, "architecture", None) in ("wavg", "centroid") and general_front_end(
