@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: MIT
 """RTL == golden on the rule front end beyond plain min-AND (issue 17): prod AND (both
-architectures), and one spec with OR + NOT + weights per OR method (probor on wavg, max on
-centroid, each builds once), exhaustively over the 8-bit input space, 0 mismatches; a
-planted one-LSB constant of the feature under test (a membership word of a prod rule, a
-rule weight) must be reported."""
+architectures), and specs with OR + NOT + weights (probor with prod AND on wavg, max with
+min AND on centroid, probor with prod AND on centroid; each builds once), exhaustively over
+the 8-bit input space, 0 mismatches; a planted one-LSB constant of the feature under test
+(a membership word of a prod rule, a rule weight) must be reported."""
 
 from __future__ import annotations
 
@@ -57,6 +57,9 @@ def _planted(c, prod_only: bool):
     [
         pytest.param("wavg", "prod", "probor", False, marks=pytest.mark.xdist_group("ops-w")),
         pytest.param("centroid", "min", "max", False, marks=pytest.mark.xdist_group("ops-c")),
+        # both connectives through the shared product (prod AND / probor), then the weight:
+        # the folded front end's longest combination (4 stages)
+        pytest.param("centroid", "prod", "probor", False, marks=pytest.mark.xdist_group("opp-c")),
         pytest.param("wavg", "prod", "max", True, marks=pytest.mark.xdist_group("prod-w")),
         pytest.param("centroid", "prod", "max", True, marks=pytest.mark.xdist_group("prod-c")),
     ],
