@@ -89,3 +89,24 @@ def test_whole_8bit_input_space_and_a_planted_lsb(tmp_path, imp, agg, dz):
     assert report.mismatches > 0
     first = report.first[0]
     assert first.actual is not None and first.actual != first.expected
+
+
+@pytest.mark.xdist_group("cosim-min-max-bisector")
+def test_bisector_two_pass_engine_through_the_cocotb_stream_benches(tmp_path):
+    """The bisector's engine issues every sample twice: the stream benches check it under
+    idle cycles and backpressure, a reset in the middle of a stream, and that a full-rate
+    stream takes at most the plan's II per word (plus its latency)."""
+    from octofuzz.sim.fuzzy_cosim import cocotb_check
+    from octofuzz.sim.fuzzy_vectors import random_raw
+
+    c = _constants(tmp_path / "core", "min", "max", "bisector")
+    dut = prepare_fuzzy_dut(c)
+    assert dut.ii == 2 * c.samples // c.lanes
+    results = cocotb_check(
+        dut, random_raw(c.input_formats, 150, seed=7), work_dir=tmp_path / "work", seed=2
+    )
+    assert sorted(case.name for case in results.cases) == [
+        "reset_mid_stream",
+        "vectors_at_full_rate",
+        "vectors_with_idle_and_backpressure",
+    ]
