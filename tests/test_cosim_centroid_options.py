@@ -36,8 +36,15 @@ CORES = [
 ]
 
 
+#: cores built with an extra don't-care rule: the dense front end (every rule a step), whose
+#: sum-aggregation group registers add several slots per step
+DENSE = {("prod", "sum", "centroid")}
+
+
 def _constants(folder: Path, imp: str, agg: str, dz: str):
-    spec_path, config_path = write_tiny(folder, arch="centroid", input_fmt="sQ3.4")
+    spec_path, config_path = write_tiny(
+        folder, arch="centroid", input_fmt="sQ3.4", dont_care=(imp, agg, dz) in DENSE
+    )
     text = spec_path.read_text()
     text = text.replace('implication = "min"', f'implication = "{imp}"')
     text = text.replace('aggregation = "max"', f'aggregation = "{agg}"')
@@ -73,6 +80,10 @@ def _planted(c, x):
 def test_whole_8bit_input_space_and_a_planted_lsb(tmp_path, imp, agg, dz):
     c = _constants(tmp_path, imp, agg, dz)
     assert [f.width for f in c.input_formats] == [8, 8]
+    from octofuzz.hw.plans import CentroidPlan
+
+    mode = CentroidPlan(c).front_end.mode
+    assert mode == "dense" if (imp, agg, dz) in DENSE else mode != "dense"
     dut = prepare_fuzzy_dut(c)
     report = harness_check(
         dut, exhaustive_chunks(c.input_formats), idle_pct=20, backpressure_pct=30, seed=3
