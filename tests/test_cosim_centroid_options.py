@@ -36,8 +36,15 @@ CORES = [
 ]
 
 
+#: cores built with an extra don't-care rule: the dense front end (every rule a step), whose
+#: sum-aggregation group registers add several slots per step
+DENSE = {("prod", "sum", "centroid")}
+
+
 def _constants(folder: Path, imp: str, agg: str, dz: str):
-    spec_path, config_path = write_tiny(folder, arch="centroid", input_fmt="sQ3.4")
+    spec_path, config_path = write_tiny(
+        folder, arch="centroid", input_fmt="sQ3.4", dont_care=(imp, agg, dz) in DENSE
+    )
     text = spec_path.read_text()
     text = text.replace('implication = "min"', f'implication = "{imp}"')
     text = text.replace('aggregation = "max"', f'aggregation = "{agg}"')
@@ -73,6 +80,10 @@ def _planted(c, x):
 def test_whole_8bit_input_space_and_a_planted_lsb(tmp_path, imp, agg, dz):
     c = _constants(tmp_path, imp, agg, dz)
     assert [f.width for f in c.input_formats] == [8, 8]
+    from octofuzz.hw.plans import CentroidPlan
+
+    mode = CentroidPlan(c).front_end.mode
+    assert mode == "dense" if (imp, agg, dz) in DENSE else mode != "dense"
     dut = prepare_fuzzy_dut(c)
     report = harness_check(
         dut, exhaustive_chunks(c.input_formats), idle_pct=20, backpressure_pct=30, seed=3
@@ -89,3 +100,24 @@ def test_whole_8bit_input_space_and_a_planted_lsb(tmp_path, imp, agg, dz):
     assert report.mismatches > 0
     first = report.first[0]
     assert first.actual is not None and first.actual != first.expected
+
+
+@pytest.mark.xdist_group("cosim-min-max-bisector")
+def test_bisector_two_pass_engine_through_the_cocotb_stream_benches(tmp_path):
+    """The bisector's engine issues every sample twice: the stream benches check it under
+    idle cycles and backpressure, a reset in the middle of a stream, and that a full-rate
+    stream takes at most the plan's II per word (plus its latency)."""
+    from octofuzz.sim.fuzzy_cosim import cocotb_check
+    from octofuzz.sim.fuzzy_vectors import random_raw
+
+    c = _constants(tmp_path / "core", "min", "max", "bisector")
+    dut = prepare_fuzzy_dut(c)
+    assert dut.ii == 2 * c.samples // c.lanes
+    results = cocotb_check(
+        dut, random_raw(c.input_formats, 150, seed=7), work_dir=tmp_path / "work", seed=2
+    )
+    assert sorted(case.name for case in results.cases) == [
+        "reset_mid_stream",
+        "vectors_at_full_rate",
+        "vectors_with_idle_and_backpressure",
+    ]
