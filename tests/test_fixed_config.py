@@ -148,16 +148,16 @@ def test_input_range_not_representable_per_input(tmp_path):
     [
         (
             lambda d: d["fixed"].update(architecture="fir"),
-            "fixed.architecture: unknown architecture 'fir' (allowed: centroid, wavg)",
+            "fixed.architecture: unknown architecture 'fir' (allowed: centroid, wavg, sugeno)",
         ),
         (
             lambda d: d["fixed"].pop("architecture"),
-            "fixed.architecture: missing (one of centroid, wavg)",
+            "fixed.architecture: missing (one of centroid, wavg, sugeno)",
         ),
         (
             lambda d: d.update(extra={}),
             "extra: unknown key (allowed: fixed, formats, rounding, saturation, accumulators, "
-            "centroid)",
+            "centroid, sugeno)",
         ),
         (
             lambda d: d["rounding"].update(divide="nearest"),

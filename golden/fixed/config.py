@@ -26,7 +26,7 @@ __all__ = [
     "refuse_float_only",
 ]
 
-ARCHITECTURES = ("centroid", "wavg")
+ARCHITECTURES = ("centroid", "wavg", "sugeno")
 #: Widest input word: its membership ROM has 2**width rows.
 MAX_INPUT_WIDTH = 20
 MAX_SAMPLES = 65536
@@ -35,8 +35,8 @@ MAX_DEGREE_WIDTH = 31
 #: Widest denominator: the divider's 2 * remainder must fit int64.
 MAX_DENOMINATOR_BITS = 62
 
-_TOP_KEYS = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid")
-_ROUNDING_KEYS = ("constants", "and_prod", "strength", "implication", "divide")
+_TOP_KEYS = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid", "sugeno")
+_ROUNDING_KEYS = ("constants", "and_prod", "strength", "implication", "divide", "linear")
 
 
 @dataclass(frozen=True)
@@ -48,6 +48,7 @@ class RoundingModes:
     strength: str = "half-up"
     implication: str = "half-up"
     divide: str = "half-up"
+    linear: str = "half-up"  # Sugeno first order: level accumulator -> output format
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,8 @@ class FixedConfig:
     spec_name: str = ""
     source: str = "<config>"
     source_sha256: str = ""
+    #: architecture "sugeno": coefficient format per output (``[sugeno]``, defaults computed)
+    coefficient_formats: tuple[QFormat, ...] = ()
 
 
 class _Ctx:
@@ -251,7 +254,10 @@ def parse_fixed_config(
 
     if spec.and_method not in ("min", "prod"):
         raise ctx.fail("fixed.architecture", f"spec and = {spec.and_method!r} is not supported")
-    refuse_float_only(spec, label)
+    refuse_float_only(spec, label, architecture=arch)
+    from octofuzz.golden.fixed.sugeno import parse_sugeno_table
+
+    coefficient_formats = parse_sugeno_table(ctx.fail, doc, spec, arch)
     samples = lanes = 0
     if arch == "centroid":
         if "centroid" not in doc:
@@ -280,6 +286,9 @@ def parse_fixed_config(
             raise ctx.fail(
                 "fixed.architecture", f"spec implication {spec.implication!r} is not supported"
             )
+    elif arch == "sugeno":
+        if "centroid" in doc:
+            raise ctx.fail("centroid", "only valid with architecture = 'centroid'")
     else:
         if "centroid" in doc:
             raise ctx.fail("centroid", "only valid with architecture = 'centroid'")
@@ -308,19 +317,20 @@ def parse_fixed_config(
         spec_name=spec.name,
         source=label,
         source_sha256=sha256,
+        coefficient_formats=coefficient_formats,
     )
 
 
-def refuse_float_only(spec: FisSpec, label: str) -> None:
+def refuse_float_only(spec: FisSpec, label: str, *, architecture: str = "") -> None:
     """Refuse, naming the exact feature, what only the float reference evaluates so far:
     Sugeno systems, NOT, rule weights, OR rules over several antecedents, inputs without
     sets (``ConfigError`` ``LABEL: fixed.architecture: reason``)."""
     ctx = _Ctx(label)
-    if spec.is_sugeno:
+    if spec.is_sugeno and architecture != "sugeno":
         raise ctx.fail(
             "fixed.architecture",
             f"spec {spec.name!r} is a Sugeno system (type = 'sugeno', defuzz = "
-            f"{spec.defuzz!r}): no fixed-point model or RTL yet, float reference only",
+            f"{spec.defuzz!r}): use architecture = 'sugeno'",
         )
     for var in spec.inputs:
         if not var.sets:

@@ -72,6 +72,15 @@ class FixedConstants:
     denominator_bits: int
     numerator_bound: tuple[int, ...]
     denominator_bound: int
+    # architecture "sugeno" (golden/fixed/sugeno.py; docs/fixed-point.md "sugeno"), per output
+    sugeno_defuzz: str = ""  # "wtaver" | "wtsum"
+    coefficient_formats: tuple[QFormat, ...] = ()
+    coefficient_raw: tuple[np.ndarray, ...] = ()  # (S_o, n_inputs), 0 for constant sets
+    level_raw: tuple[np.ndarray, ...] = ()  # (S_o,): constant in output fmt | c at linear_frac
+    level_linear: tuple[np.ndarray, ...] = ()  # (S_o,) bool: linear set
+    linear_frac: tuple[int, ...] = ()  # fractional bits of the level accumulator
+    linear_bits: tuple[int, ...] = ()  # its width, sign included (0: no linear set)
+    level_bound: tuple[int, ...] = ()  # max |z| over the sets (output fmt)
 
     @property
     def n_rules(self) -> int:
@@ -161,7 +170,22 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
     sample_raw: list[np.ndarray] = []
     sample_mu: list[np.ndarray] = []
     num_bound: list[int] = []
-    if config.architecture == "wavg":
+    sugeno_fields: dict = {}
+    if config.architecture == "sugeno":
+        from octofuzz.golden.fixed.sugeno import sugeno_tables
+
+        sugeno_fields, den_bound, num_bound = sugeno_tables(
+            spec,
+            config,
+            label=label,
+            roms=roms,
+            ante=ante,
+            cons=cons,
+            shift=shift,
+            one_s=one_s,
+            modes=modes,
+        )
+    elif config.architecture == "wavg":
         for o, var in enumerate(spec.outputs):
             cents = np.zeros(len(var.sets), dtype=np.int64)
             used = set(int(c) for c in cons[:, o] if c >= 0)
@@ -250,11 +274,12 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
         denominator_bits=config.denominator_bits,
         numerator_bound=tuple(num_bound),
         denominator_bound=den_bound,
+        **sugeno_fields,
     )
 
 
 def build_constants(spec: FisSpec, config: FixedConfig) -> FixedConstants:
     """All constants for ``spec`` + ``config`` (cached); ``ConfigError`` if widths can overflow
     or the spec has what only the float reference evaluates (Sugeno, NOT, weights, OR)."""
-    refuse_float_only(spec, config.source)
+    refuse_float_only(spec, config.source, architecture=config.architecture)
     return _build(spec, config)

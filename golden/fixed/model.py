@@ -16,6 +16,7 @@ import numpy as np
 from octofuzz.golden.fixed.centroid_tables import CentroidSums, implication
 from octofuzz.golden.fixed.constants import FixedConstants, build_constants
 from octofuzz.golden.fixed.rounding import divide_round, shift_right_round
+from octofuzz.golden.fixed.sugeno import sugeno_back_end, sugeno_naive
 
 __all__ = ["FixedResult", "FixedModel"]
 
@@ -65,7 +66,7 @@ class FixedModel:
                     )
                 sums.append(cache[key])
             self._centroid_sums = sums
-        else:
+        elif c.architecture == "wavg":
             self._cmat_t = np.stack(
                 [c.centroid_raw[o][c.consequents[:, o]] for o in range(len(c.output_names))], axis=0
             ).astype(np.int64)  # (outputs, rules)
@@ -169,6 +170,8 @@ class FixedModel:
         fired = (w_t > 0).any(axis=0)
         n = x.shape[0]
         out = np.empty((n, len(c.output_names)), dtype=np.int64)
+        if c.architecture == "sugeno":
+            return sugeno_back_end(c, w_t, x)
         if c.architecture == "wavg":
             den = w_t.sum(axis=0)
             num_t = self._cmat_t @ w_t  # (outputs, n)
@@ -196,6 +199,12 @@ class FixedModel:
     def infer_raw_naive(self, x_raw) -> FixedResult:
         """docs/fixed-point.md step by step, rule by rule, sample by sample (slow)."""
         c = self.constants
+        if c.architecture == "sugeno":
+            x = self._check_words(x_raw)
+            x_sat = np.clip(x, np.array(c.input_lo_raw), np.array(c.input_hi_raw))
+            _, w, _, _ = self._naive_stages(x_raw)
+            _, _, out, empty = sugeno_naive(c, x_sat, w)
+            return FixedResult(outputs_raw=out, input_saturated=x_sat != x, no_rule_fired=empty)
         saturated, w, num, den = self._naive_stages(x_raw)
         no_rule = (w == 0).all(axis=1)  # step 5
         out = np.zeros(num.shape, dtype=np.int64)
@@ -243,6 +252,9 @@ class FixedModel:
         n_out = len(c.output_names)
         num = np.zeros((n, n_out), dtype=np.int64)
         den = np.zeros((n, n_out), dtype=np.int64)
+        if c.architecture == "sugeno":
+            num, den, _, _ = sugeno_naive(c, x_sat, w)
+            return saturated, w, num, den
         for o in range(n_out):
             if c.architecture == "wavg":
                 for r in range(c.n_rules):  # W6-W7
