@@ -70,8 +70,9 @@ def _module_name(text: str) -> str:
 
 def make_core(source):
     """THE core factory: the stream core for ``source`` —
-    :class:`octofuzz.golden.fixed.FixedConstants` (``FuzzyWavgCore`` or ``FuzzyCentroidCore`` by its
-    ``architecture``) or a :class:`octofuzz.golden.hopfield_spec.HopfieldSpec` (``HopfieldCore``).
+    :class:`octofuzz.golden.fixed.FixedConstants` (``FuzzyWavgCore``, ``FuzzyCentroidCore`` or
+    ``FuzzySugenoCore`` by its ``architecture``) or a
+    :class:`octofuzz.golden.hopfield_spec.HopfieldSpec` (``HopfieldCore``).
     Its schedule without building it: :func:`octofuzz.hw.plans.plan_for`."""
     arch = getattr(source, "architecture", None)
     if arch == "wavg":
@@ -82,6 +83,10 @@ def make_core(source):
         from octofuzz.hw.fuzzy_centroid import FuzzyCentroidCore
 
         return FuzzyCentroidCore(constants=source)
+    if arch == "sugeno":
+        from octofuzz.hw.fuzzy_sugeno import FuzzySugenoCore
+
+        return FuzzySugenoCore(constants=source)
     if arch is None and hasattr(source, "neurons"):
         from octofuzz.hw.hopfield import HopfieldCore
 

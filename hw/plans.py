@@ -30,6 +30,7 @@ __all__ = [
     "lane_slots",
     "CentroidPlan",
     "HopfieldPlan",
+    "SugenoPlan",
     "plan_for",
 ]
 
@@ -470,6 +471,78 @@ class HopfieldPlan:
         return self.latency(iterations, mode) + 2
 
 
+class SugenoPlan:
+    """The Sugeno core's sums, level units, multipliers and schedule (pure Python, no HDL;
+    :class:`octofuzz.hw.fuzzy_sugeno.FuzzySugenoCore` builds exactly this).
+
+    Per output ``o``: ``den[o]`` = a tree over the rules with a consequent on ``o``; per used
+    set ``s`` a group sum of its rules' strengths (identical rule tuples shared); per used
+    linear set a level unit (saturated inputs registered in stage 1, one ``a_i x_i`` multiply
+    per nonzero coefficient registered twice (MREG, PREG), an adder tree with the constant
+    term, ``|acc|`` and its sign registered, rounding + saturation registered); one
+    ``group x level`` multiply per used set with a nonzero level (registered twice); the
+    numerator as an adder tree (one level per stage); ``wtaver``: ``|num|`` registered and the
+    pipelined divider (``q_bits + 3`` stages), ``wtsum``: ``|num|`` registered and rounding +
+    saturation registered; the output register; the skid buffer's register. ``ii = 1``.
+    """
+
+    def __init__(self, c):
+        self.ii = 1
+        w_stage = ROM_STAGE + 1
+        n_out = len(c.output_names)
+        self.groups: dict[tuple[int, ...], int] = {}
+        self.level_units: list[tuple[int, int]] = []  # (o, s) of the linear sets in use
+        self.coefficient_multipliers = 0
+        self.level_multipliers = 0
+        self.q_bits = [max(1, int(c.level_bound[o]).bit_length()) for o in range(n_out)]
+
+        def group_stage(rules):
+            if not rules:
+                return 0
+            if len(rules) > 1:
+                self.groups.setdefault(tuple(rules), len(self.groups))
+            return w_stage if len(rules) == 1 else tree_stage([w_stage] * len(rules))
+
+        outs = []
+        self.den_stage: list[int] = []
+        for o in range(n_out):
+            used = [r for r in range(c.n_rules) if c.consequents[r, o] >= 0]
+            den = group_stage(used)
+            self.den_stage.append(den)
+            prods = []
+            for s in sorted({int(c.consequents[r, o]) for r in used}):
+                g = group_stage(list(c.rules_for(o, s)))
+                if c.level_linear[o][s]:
+                    self.level_units.append((o, s))
+                    n_coef = int(np.count_nonzero(c.coefficient_raw[o][s]))
+                    self.coefficient_multipliers += n_coef
+                    acc = tree_stage([3] * n_coef + [0])
+                    prods.append(max(g, acc + 2) + 2)
+                elif int(c.level_raw[o][s]) != 0:
+                    prods.append(g + 2)
+                else:
+                    continue
+                self.level_multipliers += 1
+            num = tree_stage(prods, levels_per_stage=1) if prods else 0
+            if c.sugeno_defuzz == "wtaver":
+                q = max(num + 1, den) + self.q_bits[o] + 3
+                out = max(q, num + 1, den) + 1
+            else:
+                out = max(num + 2, den) + 1
+            outs.append(out)
+        self.dividers = n_out if c.sugeno_defuzz == "wtaver" else 0
+        self.last = max([*outs, *self.den_stage])
+        self.latency = self.last + 1
+
+    def summary(self) -> dict[str, object]:
+        return {
+            "groups": len(self.groups),
+            "level_units": len(self.level_units),
+            "multipliers": self.coefficient_multipliers + self.level_multipliers,
+            "dividers": self.dividers,
+        }
+
+
 def plan_for(source):
     """The plan of the core for ``source``: :class:`octofuzz.golden.fixed.FixedConstants` (by its
     ``architecture``) or a :class:`octofuzz.golden.hopfield_spec.HopfieldSpec`."""
@@ -478,6 +551,8 @@ def plan_for(source):
         return WavgPlan(source)
     if arch == "centroid":
         return CentroidPlan(source)
+    if arch == "sugeno":
+        return SugenoPlan(source)
     if arch is None and hasattr(source, "neurons"):
         return HopfieldPlan(source)
     raise ValueError(f"no core for architecture {arch!r}")

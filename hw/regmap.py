@@ -19,6 +19,7 @@ from octofuzz.golden.qformat import QFormat
 
 __all__ = [
     "ACCESS",
+    "ARCH_CODES",
     "MAGIC",
     "Field",
     "Register",
@@ -104,6 +105,10 @@ class RegisterMap:
             if reg.name == name:
                 return reg
         raise KeyError(name)
+
+
+#: ``INFO.ARCH`` per fuzzy architecture.
+ARCH_CODES = {"centroid": 0, "wavg": 1, "sugeno": 2}
 
 
 def config_id(spec_sha256: str, config_sha256: str) -> int:
@@ -223,7 +228,7 @@ def fuzzy_register_map(
     and ``ii`` in clocks (the core's plan), ``version`` defaults to :func:`version_word`."""
     c = constants
     n_in, n_out = len(c.input_names), len(c.output_names)
-    arch = 1 if c.architecture == "wavg" else 0
+    arch = ARCH_CODES[c.architecture]
     info = n_in | (n_out << 8) | (arch << 16)
     ident = identity_registers(
         magic=MAGIC,
@@ -240,7 +245,7 @@ def fuzzy_register_map(
             (
                 Field("N_INPUTS", 0, 8, "ro", "number of inputs"),
                 Field("N_OUTPUTS", 8, 8, "ro", "number of outputs"),
-                Field("ARCH", 16, 1, "ro", "0 = centroid, 1 = wavg"),
+                Field("ARCH", 16, 2, "ro", "0 = centroid, 1 = wavg, 2 = sugeno"),
             ),
             value=info,
         ),

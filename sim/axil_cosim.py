@@ -22,7 +22,7 @@ import numpy as np
 
 from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
 from octofuzz.golden.spec_loader import load_spec
-from octofuzz.hw.regmap import c_name
+from octofuzz.hw.regmap import ARCH_CODES, c_name
 from octofuzz.sim.runner import CocotbResults, run_cocotb
 
 __all__ = [
@@ -72,7 +72,7 @@ def write_axil_tb_config(
                 "flags": flags,
             }
         )
-    arch = 1 if c.architecture == "wavg" else 0
+    arch = ARCH_CODES[c.architecture]
     info = len(c.input_names) | (len(c.output_names) << 8) | (arch << 16)
     cfg = {
         "regs": {r.name: r.offset for r in regmap.registers},

@@ -380,8 +380,19 @@ def cocotb_check(
 
 def planted_constants(constants):
     """``constants`` with ONE value off by one LSB: the first nonzero consequent centroid
-    (``wavg``) or sample point (``centroid``) of output 0 is increased by 1."""
+    (``wavg``) or sample point (``centroid``) of output 0 is increased by 1; ``sugeno``: the
+    level of output 0's first constant set, or else its first linear set's constant term, by
+    one output LSB."""
     c = constants
+    if c.architecture == "sugeno":
+        # a constant set's level + 1 (output LSB), or else a linear set's constant term
+        # + one output LSB at the accumulator's precision
+        arrays = [np.array(a, copy=True) for a in c.level_raw]
+        linear = c.level_linear[0]
+        consts = [s for s in range(len(linear)) if not linear[s]]
+        s = consts[0] if consts else 0
+        arrays[0][s] += 1 if consts else 1 << (c.linear_frac[0] - c.output_formats[0].frac_bits)
+        return dataclasses.replace(c, level_raw=type(c.level_raw)(arrays))
     if c.architecture == "wavg":
         arrays = [np.array(a, copy=True) for a in c.centroid_raw]
         s = int(np.flatnonzero(arrays[0])[0])

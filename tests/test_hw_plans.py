@@ -110,7 +110,7 @@ def test_hopfield_plan():
 
 def test_unknown_architecture_is_refused():
     class Odd:
-        architecture = "sugeno"
+        architecture = "fir"
 
-    with pytest.raises(ValueError, match="sugeno"):
+    with pytest.raises(ValueError, match="fir"):
         plan_for(Odd())

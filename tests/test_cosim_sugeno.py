@@ -1,0 +1,95 @@
+# SPDX-License-Identifier: MIT
+"""Sugeno core (``hw/fuzzy_sugeno.py``) == golden (``golden/fixed/sugeno.py``), bit for bit.
+
+Three small specs (tests/sugeno_fixtures.py, 2 inputs x 3 sets, 8-bit inputs): zero order
+wtaver, first order wtaver, first order wtsum; every one of the 65,536 input pairs under
+random idle cycles and backpressure, 0 mismatches; the same run against a golden model with
+one constant off by one output LSB must report mismatches. One Verilator build per spec; the
+CLI (``octofuzz rtl`` / ``octofuzz cosim``) reuses the first order one.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from sugeno_fixtures import write_sugeno
+
+from octofuzz.golden.fixed import FixedModel, build_constants, load_fixed_config
+from octofuzz.golden.spec_loader import load_spec
+from octofuzz.sim.fuzzy_cosim import harness_check, planted_constants, prepare_fuzzy_dut
+from octofuzz.sim.fuzzy_vectors import exhaustive_chunks
+
+pytestmark = pytest.mark.sim
+
+
+def _constants(tmp_path, name):
+    spec_path, cfg_path = write_sugeno(tmp_path, name)
+    spec = load_spec(str(spec_path))
+    return build_constants(spec, load_fixed_config(str(cfg_path), spec))
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param("sug0", marks=pytest.mark.xdist_group("cosim-sug0")),
+        pytest.param("sug1", marks=pytest.mark.xdist_group("cosim-sug1")),
+        pytest.param("sug1sum", marks=pytest.mark.xdist_group("cosim-sug1sum")),
+    ],
+)
+def test_exhaustive_8bit_and_a_planted_lsb_is_caught(tmp_path, name):
+    c = _constants(tmp_path, name)
+    x = np.concatenate(list(exhaustive_chunks(c.input_formats)))
+    dut = prepare_fuzzy_dut(c)
+    assert dut.ii == 1
+    report = harness_check(dut, [x], idle_pct=10, backpressure_pct=10)
+    assert report.count == 65536
+    assert report.mismatches == 0, "\n".join(m.describe() for m in report.first)
+    planted = FixedModel(planted_constants(c))
+    assert not np.array_equal(
+        planted.infer_raw(x).outputs_raw, FixedModel(c).infer_raw(x).outputs_raw
+    )
+    bad = harness_check(dut, [x], model=planted)
+    assert bad.mismatches > 0 and bad.first
+
+
+def _octofuzz(*args, cwd):
+    return subprocess.run(
+        [sys.executable, "-m", "octofuzz", *args],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=cwd,
+    )
+
+
+@pytest.mark.xdist_group("cosim-sug1")
+def test_cli_rtl_and_cosim_on_a_sugeno_spec(tmp_path):
+    spec_path, cfg_path = write_sugeno(tmp_path, "sug1")
+    out = _octofuzz(
+        "rtl", "--spec", str(spec_path), "--fixed", str(cfg_path), "--out", "rtl", cwd=tmp_path
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "(sugeno, latency" in out.stdout and "II 1 clk" in out.stdout
+    manifest = json.loads((tmp_path / "rtl" / "manifest.json").read_text())
+    assert "sugeno" in json.dumps(manifest)
+    out = _octofuzz(
+        "cosim", "--spec", str(spec_path), "--fixed", str(cfg_path), "--count", "3000", cwd=tmp_path
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "mismatches   0" in out.stdout and "(sugeno)" in out.stdout
+    out = _octofuzz(
+        "cosim",
+        "--spec",
+        str(spec_path),
+        "--fixed",
+        str(cfg_path),
+        "--count",
+        "300",
+        "--plant-lsb",
+        cwd=tmp_path,
+    )
+    assert out.returncode == 1, out.stdout + out.stderr
