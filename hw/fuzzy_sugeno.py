@@ -217,7 +217,11 @@ class FuzzySugenoCore(wiring.Component):
             prod = p.comb(lambda v, a=a: v * Const(a, signed(afmt.width)), xs, name=f"{name}_m{i}")
             prod = p.stage(p.stage(prod))  # MREG + PREG
             terms.append(Staged(_as_signed(prod.value).shift_left(k), prod.stage, prod.name))
-        terms.append(Staged(Const(int(c.level_raw[o][s]), signed(bits)), 0, f"{name}_c"))
+        # the constant term joins in the products' stage: a constant needs no delay registers
+        # (a reset-less register chain loaded with it would not fold away: its initial value
+        # differs)
+        stage = max((t.stage for t in terms), default=0)
+        terms.append(Staged(Const(int(c.level_raw[o][s]), signed(bits)), stage, f"{name}_c"))
         acc = p.tree(terms, lambda a, b: a + b, name=f"{name}_acc", shape=signed(bits))
         neg = p.stage(p.comb(lambda v: v < 0, acc, name=f"{name}_neg"))
         mag = p.stage(

@@ -511,6 +511,8 @@ class SugenoPlan:
             self.den_stage.append(den)
             prods = []
             for s in sorted({int(c.consequents[r, o]) for r in used}):
+                if not c.level_linear[o][s] and int(c.level_raw[o][s]) == 0:
+                    continue  # a zero level: no group sum, no multiplier
                 g = group_stage(list(c.rules_for(o, s)))
                 if c.level_linear[o][s]:
                     self.level_units.append((o, s))
@@ -518,10 +520,8 @@ class SugenoPlan:
                     self.coefficient_multipliers += n_coef
                     acc = tree_stage([3] * n_coef + [0])
                     prods.append(max(g, acc + 2) + 2)
-                elif int(c.level_raw[o][s]) != 0:
-                    prods.append(g + 2)
                 else:
-                    continue
+                    prods.append(g + 2)
                 self.level_multipliers += 1
             num = tree_stage(prods, levels_per_stage=1) if prods else 0
             if c.sugeno_defuzz == "wtaver":

@@ -56,6 +56,24 @@ def test_exhaustive_8bit_and_a_planted_lsb_is_caught(tmp_path, name):
     assert bad.mismatches > 0 and bad.first
 
 
+@pytest.mark.xdist_group("cosim-cart2")
+def test_handwritten_fis_through_the_rtl():
+    """tests/data/sugeno/cart2.fis (the team's hand-written MATLAB sugeno file, two outputs,
+    one with rules that leave it out) with its 8-bit config: every input pair, 0 mismatches;
+    a planted LSB is caught."""
+    from pathlib import Path
+
+    data = Path(__file__).resolve().parent / "data" / "sugeno"
+    spec = load_spec(data / "cart2.fis")
+    c = build_constants(spec, load_fixed_config(data / "cart2-q8.toml", spec))
+    x = np.concatenate(list(exhaustive_chunks(c.input_formats)))
+    dut = prepare_fuzzy_dut(c)
+    report = harness_check(dut, [x], idle_pct=10, backpressure_pct=10, seed=3)
+    assert report.count == 65536
+    assert report.mismatches == 0, "\n".join(m.describe() for m in report.first)
+    assert harness_check(dut, [x], model=FixedModel(planted_constants(c))).mismatches > 0
+
+
 def _octofuzz(*args, cwd):
     return subprocess.run(
         [sys.executable, "-m", "octofuzz", *args],

@@ -154,7 +154,7 @@ def format_report(report: QuantReport, bound_pct: float | None = None) -> str:
     grid = " x ".join([str(report.points_per_input)] * len(report.point))
     lines = [
         f"quantisation error: spec {report.spec_name!r}, config {report.config_name!r} "
-        f"({report.architecture}) vs float Mamdani reference",
+        f"({report.architecture}) vs the float reference",
         f"grid {grid} = {report.n_points} points over every input range; point: {at}",
         "|error| = |fixed - float|; p99.9 = 99.9th percentile (linear interpolation)",
         "",
