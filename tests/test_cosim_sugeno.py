@@ -74,6 +74,29 @@ def test_handwritten_fis_through_the_rtl():
     assert harness_check(dut, [x], model=FixedModel(planted_constants(c))).mismatches > 0
 
 
+@pytest.mark.xdist_group("cosim-cart2-q12")
+def test_handwritten_fis_at_production_width():
+    """cart2.fis with 12-bit inputs (cart2-q12: 18-bit coefficients x 12-bit inputs, a 29-bit
+    level accumulator, half-even rounding): the spec's critical values and 10^5 random words
+    over the whole formats (half of them outside the input ranges), 0 mismatches; a planted
+    LSB is caught."""
+    from pathlib import Path
+
+    from octofuzz.sim.fuzzy_vectors import random_raw
+    from octofuzz.sim.fuzzy_verify import directed_raw
+
+    data = Path(__file__).resolve().parent / "data" / "sugeno"
+    spec = load_spec(data / "cart2.fis")
+    c = build_constants(spec, load_fixed_config(data / "cart2-q12.toml", spec))
+    assert c.linear_bits[0] == 29 and [f.width for f in c.input_formats] == [12, 12]
+    x = np.concatenate([directed_raw(spec, c), random_raw(c.input_formats, 100_000, seed=17)])
+    dut = prepare_fuzzy_dut(c)
+    report = harness_check(dut, [x], idle_pct=10, backpressure_pct=10, seed=5)
+    assert report.count == len(x)
+    assert report.mismatches == 0, "\n".join(m.describe() for m in report.first)
+    assert harness_check(dut, [x], model=FixedModel(planted_constants(c))).mismatches > 0
+
+
 def _octofuzz(*args, cwd):
     return subprocess.run(
         [sys.executable, "-m", "octofuzz", *args],
