@@ -102,6 +102,9 @@ def build_front_end(m: Module, p: Pipeline, c, x_ports) -> tuple[list[Staged], l
         sat.append(Staged((xs < lo) | (xs > hi), 0, f"sat_{name}"))
         rom = c.membership_rom[i]
         n_sets = rom.shape[1]
+        if n_sets == 0:  # a Sugeno input used by linear levels only: no ROM
+            mu.append([])
+            continue
         init = []
         for row in rom.tolist():
             word = 0

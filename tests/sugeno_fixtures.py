@@ -98,7 +98,44 @@ denominator_bits = 11
 """
 
 
+#: First order with an input that has no sets (MATLAB allows it in a Sugeno system): ``b``
+#: enters the linear levels only, every rule has ``-`` for it.
+LINEAR_ONLY_INPUT = """\
+[fis]
+name = "sug1b"
+type = "sugeno"
+defuzz = "wtaver"
+
+[[inputs]]
+name = "a"
+range = [-4, 4]
+[inputs.sets]
+N = ["trapezoid", -4, -4, -2, 0]
+Z = ["triangle", -2, 0, 2]
+P = ["trapezoid", 0, 2, 4, 4]
+
+[[inputs]]
+name = "b"
+range = [-2, 2]
+sets = {}
+
+[[outputs]]
+name = "y"
+range = [-8, 8]
+[outputs.sets]
+L1 = ["linear", 1.5, -0.75, 1]
+C = ["constant", 2]
+L2 = ["linear", -0.5, 2, 0.3]
+
+[rules]
+columns = ["a", "b", "y"]
+rows = [["N", "-", "L1"], ["Z", "-", "C"], ["P", "-", "L2"]]
+"""
+
+
 def spec_text(name: str) -> str:
+    if name == "sug1b":
+        return LINEAR_ONLY_INPUT
     d = SPECS[name]
     rules = {f"r{k}": v for k, v in enumerate(d["rules"])}
     return _HEAD.format(
@@ -119,6 +156,6 @@ def write_sugeno(folder: Path, name: str, extra_config: str = "") -> tuple[Path,
     spec = folder / f"{name}.toml"
     spec.write_text(spec_text(name))
     config = folder / f"{name}-q8.toml"
-    output = "sQ3.4" if SPECS[name].get("hi", 8) == 4 else "sQ4.3"
+    output = "sQ3.4" if SPECS.get(name, {}).get("hi", 8) == 4 else "sQ4.3"
     config.write_text(CONFIG.format(name=name, output=output) + extra_config)
     return spec, config

@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: MIT
 """Sugeno core (``hw/fuzzy_sugeno.py``) == golden (``golden/fixed/sugeno.py``), bit for bit.
 
-Three small specs (tests/sugeno_fixtures.py, 2 inputs x 3 sets, 8-bit inputs): zero order
-wtaver, first order wtaver, first order wtsum; every one of the 65,536 input pairs under
+Small specs (tests/sugeno_fixtures.py, 2 inputs x 3 sets, 8-bit inputs): zero order
+wtaver, first order wtaver, first order wtsum, first order with an input that has no sets
+(it feeds the linear levels only); every one of the 65,536 input pairs under
 random idle cycles and backpressure, 0 mismatches; the same run against a golden model with
 one constant off by one output LSB must report mismatches. One Verilator build per spec; the
 CLI (``octofuzz rtl`` / ``octofuzz cosim``) reuses the first order one.
@@ -38,6 +39,7 @@ def _constants(tmp_path, name):
         pytest.param("sug0", marks=pytest.mark.xdist_group("cosim-sug0")),
         pytest.param("sug1", marks=pytest.mark.xdist_group("cosim-sug1")),
         pytest.param("sug1sum", marks=pytest.mark.xdist_group("cosim-sug1sum")),
+        pytest.param("sug1b", marks=pytest.mark.xdist_group("cosim-sug1b")),
     ],
 )
 def test_exhaustive_8bit_and_a_planted_lsb_is_caught(tmp_path, name):

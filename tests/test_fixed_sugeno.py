@@ -26,7 +26,7 @@ def _load(tmp_path, name, extra=""):
     return spec, build_constants(spec, load_fixed_config(str(cfg_path), spec))
 
 
-@pytest.mark.parametrize("name", sorted(SPECS))
+@pytest.mark.parametrize("name", [*sorted(SPECS), "sug1b"])
 def test_fast_path_equals_the_literal_one_on_every_pair(tmp_path, name):
     _, c = _load(tmp_path, name)
     model = FixedModel(c)
@@ -196,3 +196,20 @@ def test_sugeno_architecture_needs_a_sugeno_spec_and_constants_in_format(tmp_pat
     spec = load_spec(str(spec_path))
     with pytest.raises(ConfigError, match="formats.output: sQ4.3 holds .* not the constant 17"):
         load_fixed_config(str(cfg_path), spec)
+
+
+def test_an_input_without_sets_feeds_the_linear_levels_only(tmp_path):
+    """sug1b: input b has no sets (only ``-`` in the rules) but is in every linear level:
+    at a = -4 only rule (N, -) fires with strength 1 and y = L1 = 1.5 a - 0.75 b + 1."""
+    spec, c = _load(tmp_path, "sug1b")
+    assert c.membership_rom[1].shape == (256, 0)
+    model = FixedModel(c)
+    # b = 1.5 (word 24): -6 - 1.125 + 1 = -6.125 -> -49 LSB of sQ4.3 exactly
+    assert model.infer_raw(np.array([[-64, 24]])).outputs_raw[0, 0] == -49
+    # b = 3 is outside [-2, 2]: clipped to 2 in the level (-6 - 1.5 + 1 = -6.5), flagged
+    res = model.infer_raw(np.array([[-64, 48]]))
+    assert res.outputs_raw[0, 0] == -52 and res.input_saturated[0].tolist() == [False, True]
+    y = infer(spec, GRID / 16.0).outputs[:, 0]
+    # min over no antecedents of b: the strengths are a's memberships alone (1/2 LSB of F),
+    # levels within 1/2 LSB + coefficient error: measured 0.121 (< 1 LSB of sQ4.3)
+    assert np.abs(model.infer_raw(GRID).outputs_raw[:, 0] / 8 - y).max() <= 0.125

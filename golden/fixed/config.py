@@ -333,7 +333,7 @@ def refuse_float_only(spec: FisSpec, label: str, *, architecture: str = "") -> N
             f"{spec.defuzz!r}): use architecture = 'sugeno'",
         )
     for var in spec.inputs:
-        if not var.sets:
+        if not var.sets and architecture != "sugeno":  # sugeno: an input of linear terms only
             raise ctx.fail(
                 "fixed.architecture",
                 f"spec input {var.name!r} has no fuzzy sets: the fixed-point model needs "
