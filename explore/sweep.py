@@ -68,7 +68,7 @@ __all__ = [
     "format_table",
 ]
 
-_ROUNDING_OPS = ("constants", "and_prod", "strength", "implication", "divide")
+_ROUNDING_OPS = ("constants", "and_prod", "strength", "implication", "divide", "linear")
 PARAMETERS: dict[str, str] = {
     "input.width": "bits of every input word (sign included); integer bits from the range",
     "input.frac": "fractional bits of every input word",
@@ -81,7 +81,7 @@ PARAMETERS: dict[str, str] = {
     "samples": "centroid: output sample points M",
     "lanes": "centroid: samples per clock (must divide M; default the base's, or the largest "
     "divisor of M not above it)",
-    "architecture": "centroid | wavg",
+    "architecture": "centroid | wavg | sugeno (a Sugeno spec)",
     "rounding": "every rounding mode at once: truncate | half-up | half-even",
     **{f"rounding.{op}": f"rounding of {op}" for op in _ROUNDING_OPS},
 }
@@ -314,7 +314,7 @@ def variant_doc(base: dict, spec: FisSpec, assignment: dict) -> dict:
     for op in _ROUNDING_OPS:
         if f"rounding.{op}" in a:
             rounding[op] = a[f"rounding.{op}"]
-    if arch == "wavg":
+    if arch in ("wavg", "sugeno"):
         if "samples" in a or "lanes" in a:
             raise ConfigError("samples/lanes apply to architecture 'centroid' only")
         doc.pop("centroid", None)
@@ -904,7 +904,7 @@ def config_toml(doc: dict, header_lines: Iterable[str] = ()) -> str:
     import tomli_w
 
     head = ["SPDX-License-Identifier: MIT", *header_lines]
-    order = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid")
+    order = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid", "sugeno")
     ordered = {k: doc[k] for k in order if k in doc}
     return "".join(f"# {line}\n" for line in head) + tomli_w.dumps(ordered)
 

@@ -68,3 +68,23 @@ def test_the_core_refuses_what_the_rtl_lacks(tmp_path):
         from octofuzz.hw.fuzzy_sugeno import FuzzySugenoCore
 
         FuzzySugenoCore(constants=dataclasses.replace(c, architecture="wavg"))
+
+
+def test_explore_builds_sugeno_variants(tmp_path):
+    """octofuzz explore on a Sugeno spec: the variant keeps architecture 'sugeno' (no
+    [centroid] table), its [sugeno] table and the exact accumulator widths (the 8-bit
+    config of cart2.fis was sized by hand from the refusals: 16 and 9 bits)."""
+    import tomllib
+    from pathlib import Path
+
+    from octofuzz.explore import sweep as ex
+
+    data = Path(__file__).resolve().parent / "data" / "sugeno"
+    spec = load_spec(data / "cart2.fis")
+    base = tomllib.loads((data / "cart2-q8.toml").read_text())
+    base["sugeno"] = {"coefficient": "sQ3.14"}
+    doc = ex.variant_doc(base, spec, {"strength.frac": 7})
+    assert doc["fixed"]["architecture"] == "sugeno" and "centroid" not in doc
+    assert doc["accumulators"] == {"numerator_bits": 16, "denominator_bits": 9}
+    assert 'coefficient = "sQ3.14"' in ex.config_toml(doc)
+    assert ex.variant_doc(base, spec, {"rounding": "truncate"})["rounding"]["linear"] == "truncate"
