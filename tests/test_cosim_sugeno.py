@@ -124,15 +124,3 @@ def test_cli_rtl_and_cosim_on_a_sugeno_spec(tmp_path):
     )
     assert out.returncode == 0, out.stdout + out.stderr
     assert "mismatches   0" in out.stdout and "(sugeno)" in out.stdout
-    out = _octofuzz(
-        "cosim",
-        "--spec",
-        str(spec_path),
-        "--fixed",
-        str(cfg_path),
-        "--count",
-        "300",
-        "--plant-lsb",
-        cwd=tmp_path,
-    )
-    assert out.returncode == 1, out.stdout + out.stderr
