@@ -159,3 +159,23 @@ def test_handwritten_sugeno_fis_fixed_point(tmp_path):
     w = model.strengths_raw(x)
     assert np.array_equal(den[:, 0], w.sum(axis=1))
     assert np.array_equal(den[:, 1], w[:, [0, 1, 3, 4, 5, 7, 8]].sum(axis=1))
+
+
+def test_a_real_matlab_sugeno_file_in_fixed_point():
+    """MathWorks' juggler.fis (9 linear rules, prod AND, gbell inputs) under a 12-bit config:
+    the fixed model's fast path equals its literal one, and it stays within 0.2 % of the
+    output range of the float reference on octofuzz quant's 601 x 601 grid (measured
+    0.106 %, 0.00106 rad)."""
+    from octofuzz.golden.fixed.quant import quant_errors
+
+    spec = load_spec(ROOT / "tests" / "data" / "fis" / "juggler.fis")
+    config = load_fixed_config(DATA / "juggler-q12.toml", spec)
+    c = build_constants(spec, config)
+    assert c.and_method == "prod" and all(c.level_linear[0])
+    rng = np.random.default_rng(5)
+    x = np.stack([rng.integers(f.min_raw, f.max_raw + 1, 3000) for f in c.input_formats], 1)
+    model = FixedModel(c)
+    assert np.array_equal(model.infer_raw(x).outputs_raw, model.infer_raw_naive(x).outputs_raw)
+    report = quant_errors(spec, config)
+    assert spec.outputs[0].hi - spec.outputs[0].lo == 1.0  # [-0.5, 0.5]
+    assert report.worst_pct <= 0.2, report.worst_pct
