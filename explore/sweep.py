@@ -68,7 +68,7 @@ __all__ = [
     "format_table",
 ]
 
-_ROUNDING_OPS = ("constants", "and_prod", "strength", "implication", "divide")
+_ROUNDING_OPS = ("constants", "and_prod", "strength", "implication", "divide", "linear")
 PARAMETERS: dict[str, str] = {
     "input.width": "bits of every input word (sign included); integer bits from the range",
     "input.frac": "fractional bits of every input word",
@@ -81,7 +81,7 @@ PARAMETERS: dict[str, str] = {
     "samples": "centroid: output sample points M",
     "lanes": "centroid: samples per clock (must divide M; default the base's, or the largest "
     "divisor of M not above it)",
-    "architecture": "centroid | wavg",
+    "architecture": "centroid | wavg | sugeno (a Sugeno spec)",
     "rounding": "every rounding mode at once: truncate | half-up | half-even",
     **{f"rounding.{op}": f"rounding of {op}" for op in _ROUNDING_OPS},
 }
@@ -215,25 +215,36 @@ def _range_format(signed: bool, width: int, lo: float, hi: float) -> QFormat | N
     return None
 
 
+def _span(var) -> tuple[float, float]:
+    """The values a word of ``var`` must hold: its range, widened by the constants of a
+    Sugeno output (a level may lie outside the range; the fixed model refuses a format
+    that cannot hold it)."""
+    lo, hi = var.lo, var.hi
+    for fs in var.sets:
+        if fs.shape == "constant":
+            lo, hi = min(lo, fs.params[0]), max(hi, fs.params[0])
+    return lo, hi
+
+
 def _word_formats(
     variables, base_fmt: QFormat, width: int | None, frac: int | None, what: str
 ) -> list[QFormat]:
     out = []
     for var in variables:
-        signed = base_fmt.signed or var.lo < 0
+        lo, hi = _span(var)
+        signed = base_fmt.signed or lo < 0
         if frac is not None:
             fmt = None
             for int_bits in range(0, MAX_WIDTH):
                 cand = QFormat(signed, int_bits, frac)
-                if cand.holds(var.lo) and cand.holds(var.hi):
+                if cand.holds(lo) and cand.holds(hi):
                     fmt = cand
                     break
         else:
-            fmt = _range_format(signed, width, var.lo, var.hi)
+            fmt = _range_format(signed, width, lo, hi)
         if fmt is None:
             raise ConfigError(
-                f"{what}: {width} bits cannot hold the range "
-                f"[{var.lo:g}, {var.hi:g}] of {var.name!r}"
+                f"{what}: {width} bits cannot hold the range [{lo:g}, {hi:g}] of {var.name!r}"
             )
         out.append(fmt)
     return out
@@ -904,7 +915,7 @@ def config_toml(doc: dict, header_lines: Iterable[str] = ()) -> str:
     import tomli_w
 
     head = ["SPDX-License-Identifier: MIT", *header_lines]
-    order = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid")
+    order = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid", "sugeno")
     ordered = {k: doc[k] for k in order if k in doc}
     return "".join(f"# {line}\n" for line in head) + tomli_w.dumps(ordered)
 

@@ -27,7 +27,7 @@ __all__ = [
     "refuse_float_only",
 ]
 
-ARCHITECTURES = ("centroid", "wavg")
+ARCHITECTURES = ("centroid", "wavg", "sugeno")
 #: Defuzzifiers of the centroid architecture, on the M-sample aggregate (docs/fixed-point.md).
 CENTROID_DEFUZZERS = ("centroid", "bisector", "mom", "som", "lom")
 #: Widest input word: its membership ROM has 2**width rows.
@@ -38,8 +38,16 @@ MAX_DEGREE_WIDTH = 31
 #: Widest denominator: the divider's 2 * remainder must fit int64.
 MAX_DENOMINATOR_BITS = 62
 
-_TOP_KEYS = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid")
-_ROUNDING_KEYS = ("constants", "and_prod", "strength", "implication", "divide", "weight")
+_TOP_KEYS = ("fixed", "formats", "rounding", "saturation", "accumulators", "centroid", "sugeno")
+_ROUNDING_KEYS = (
+    "constants",
+    "and_prod",
+    "strength",
+    "implication",
+    "divide",
+    "weight",
+    "linear",
+)
 
 
 @dataclass(frozen=True)
@@ -52,6 +60,7 @@ class RoundingModes:
     implication: str = "half-up"
     divide: str = "half-up"
     weight: str = "half-up"  # rule weight product (docs/fixed-point.md step 3e)
+    linear: str = "half-up"  # Sugeno first order: level accumulator -> output format
 
 
 @dataclass(frozen=True)
@@ -72,6 +81,8 @@ class FixedConfig:
     spec_name: str = ""
     source: str = "<config>"
     source_sha256: str = ""
+    #: architecture "sugeno": coefficient format per output (``[sugeno]``, defaults computed)
+    coefficient_formats: tuple[QFormat, ...] = ()
 
 
 class _Ctx:
@@ -257,7 +268,10 @@ def parse_fixed_config(
         raise ctx.fail("fixed.architecture", f"spec and = {spec.and_method!r} is not supported")
     if spec.or_method not in ("max", "probor"):
         raise ctx.fail("fixed.architecture", f"spec or = {spec.or_method!r} is not supported")
-    refuse_float_only(spec, label)
+    refuse_float_only(spec, label, architecture=arch)
+    from octofuzz.golden.fixed.sugeno import parse_sugeno_table
+
+    coefficient_formats = parse_sugeno_table(ctx.fail, doc, spec, arch)
     samples = lanes = 0
     if arch == "centroid":
         if "centroid" not in doc:
@@ -286,6 +300,9 @@ def parse_fixed_config(
             raise ctx.fail(
                 "fixed.architecture", f"spec implication {spec.implication!r} is not supported"
             )
+    elif arch == "sugeno":
+        if "centroid" in doc:
+            raise ctx.fail("centroid", "only valid with architecture = 'centroid'")
     else:
         if "centroid" in doc:
             raise ctx.fail("centroid", "only valid with architecture = 'centroid'")
@@ -320,21 +337,22 @@ def parse_fixed_config(
         spec_name=spec.name,
         source=label,
         source_sha256=sha256,
+        coefficient_formats=coefficient_formats,
     )
 
 
-def refuse_float_only(spec: FisSpec, label: str) -> None:
+def refuse_float_only(spec: FisSpec, label: str, *, architecture: str = "") -> None:
     """Refuse, naming the exact feature, what only the float reference evaluates so far:
     Sugeno systems, inputs without sets (``ConfigError`` ``LABEL: fixed.architecture: reason``)."""
     ctx = _Ctx(label)
-    if spec.is_sugeno:
+    if spec.is_sugeno and architecture != "sugeno":
         raise ctx.fail(
             "fixed.architecture",
             f"spec {spec.name!r} is a Sugeno system (type = 'sugeno', defuzz = "
-            f"{spec.defuzz!r}): no fixed-point model or RTL yet, float reference only",
+            f"{spec.defuzz!r}): use architecture = 'sugeno'",
         )
     for var in spec.inputs:
-        if not var.sets:
+        if not var.sets and architecture != "sugeno":  # sugeno: an input of linear terms only
             raise ctx.fail(
                 "fixed.architecture",
                 f"spec input {var.name!r} has no fuzzy sets: the fixed-point model needs "

@@ -86,6 +86,16 @@ class FixedConstants:
     #: (``ONE`` for max aggregation, up to ``n_rules * ONE`` for sum)
     aggregate_bound: int = 0
 
+    # architecture "sugeno" (golden/fixed/sugeno.py; docs/fixed-point.md "sugeno"), per output
+    sugeno_defuzz: str = ""  # "wtaver" | "wtsum"
+    coefficient_formats: tuple[QFormat, ...] = ()
+    coefficient_raw: tuple[np.ndarray, ...] = ()  # (S_o, n_inputs), 0 for constant sets
+    level_raw: tuple[np.ndarray, ...] = ()  # (S_o,): constant in output fmt | c at linear_frac
+    level_linear: tuple[np.ndarray, ...] = ()  # (S_o,) bool: linear set
+    linear_frac: tuple[int, ...] = ()  # fractional bits of the level accumulator
+    linear_bits: tuple[int, ...] = ()  # its width, sign included (0: no linear set)
+    level_bound: tuple[int, ...] = ()  # max |z| over the sets (output fmt)
+
     @property
     def plain_rules(self) -> bool:
         """No NOT, no OR, every weight 1.0: the paper's front end (steps 3a / 3b, 4)."""
@@ -206,7 +216,24 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
     sample_mu: list[np.ndarray] = []
     num_bound: list[int] = []
     agg_bound = 0
-    if config.architecture == "wavg":
+    sugeno_fields: dict = {}
+    if config.architecture == "sugeno":
+        from octofuzz.golden.fixed.sugeno import sugeno_tables
+
+        sugeno_fields, den_bound, num_bound = sugeno_tables(
+            spec,
+            config,
+            label=label,
+            roms=roms,
+            ante=ante,
+            cons=cons,
+            shift=shift,
+            one_s=one_s,
+            modes=modes,
+            negated=negated,
+            rule_or=rule_or,
+        )
+    elif config.architecture == "wavg":
         for o, var in enumerate(spec.outputs):
             cents = np.zeros(len(var.sets), dtype=np.int64)
             used = set(int(c) for c in cons[:, o] if c >= 0)
@@ -332,11 +359,13 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
         aggregation=spec.aggregation,
         defuzz=spec.defuzz,
         aggregate_bound=0 if config.architecture == "wavg" else agg_bound,
+        **sugeno_fields,
     )
 
 
 def build_constants(spec: FisSpec, config: FixedConfig) -> FixedConstants:
     """All constants for ``spec`` + ``config`` (cached); ``ConfigError`` if widths can overflow
-    or the spec has what only the float reference evaluates (Sugeno, inputs without sets)."""
-    refuse_float_only(spec, config.source)
+    or the spec has what only the float reference evaluates (Sugeno off the sugeno
+    architecture, inputs without sets)."""
+    refuse_float_only(spec, config.source, architecture=config.architecture)
     return _build(spec, config)
