@@ -33,8 +33,12 @@ def run_skfuzzy(spec: dict, x: np.ndarray) -> dict:
     from skfuzzy import control as ctrl
 
     fis = spec["fis"]
+    if fis.get("type") == "sugeno":
+        return {"skipped": "scikit-fuzzy has no Sugeno (TSK) systems"}
     if (fis["and"], fis["implication"], fis["aggregation"]) != ("min", "min", "max"):
         return {"skipped": "benchmark builds scikit-fuzzy for min/min/max only"}
+    if len(x) == 0:
+        return {"skipped": "not asked for (0 rows)"}
     start = time.perf_counter()
     ants, cons = [], []
     for var in spec["inputs"]:
@@ -87,6 +91,7 @@ _FL_SHAPES = {
 
 def _fll(spec: dict) -> str:
     fis = spec["fis"]
+    sugeno = fis.get("type") == "sugeno"
     norm = {"min": "Minimum", "prod": "AlgebraicProduct"}
     agg = {"max": "Maximum", "sum": "UnboundedSum"}
     defuzz = {
@@ -109,6 +114,22 @@ def _fll(spec: dict) -> str:
             out.append(f"  term: {name} {_FL_SHAPES[shape]} {' '.join(map(str, params))}")
     for var in spec["outputs"]:
         lo, hi = var["range"]
+        if sugeno:  # Takagi-Sugeno: no aggregation, weighted average / sum of the levels
+            kind = "WeightedAverage" if fis["defuzz"] == "wtaver" else "WeightedSum"
+            out += [
+                f"OutputVariable: {var['name']}",
+                "  enabled: true",
+                f"  range: {lo} {hi}",
+                "  lock-range: false",
+                "  aggregation: none",
+                f"  defuzzifier: {kind} TakagiSugeno",
+                f"  default: {(lo + hi) / 2}",
+                "  lock-previous: false",
+            ]
+            for name, (shape, *params) in var["sets"].items():
+                term = "Constant" if shape == "constant" else "Linear"
+                out.append(f"  term: {name} {term} {' '.join(map(repr, params))}")
+            continue
         out += [
             f"OutputVariable: {var['name']}",
             "  enabled: true",
@@ -128,7 +149,7 @@ def _fll(spec: dict) -> str:
         "  enabled: true",
         f"  conjunction: {norm[fis['and']]}",
         "  disjunction: Maximum",
-        f"  implication: {norm[fis['implication']]}",
+        "  implication: none" if sugeno else f"  implication: {norm[fis['implication']]}",
         "  activation: General",
     ]
     names_in = [v["name"] for v in spec["inputs"]]

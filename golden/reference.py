@@ -40,6 +40,7 @@ import numpy as np
 
 from octofuzz.golden.defuzz import DEFUZZERS, MATLAB_DEFUZZERS, centroid_weights, empty_rows
 from octofuzz.golden.fast_centroid import OutputPlan, plan_output
+from octofuzz.golden.fast_defuzz import BlockPlan, ChunkAggregate, maximisers, plan_blocks
 from octofuzz.golden.membership import grid_memberships, membership, output_grid
 from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
 from octofuzz.golden.spec import FisSpec
@@ -77,18 +78,22 @@ class _Compiled:
     # per output: rule indices with a consequent there, and that consequent's set index
     rules_of: tuple[np.ndarray, ...]
     sets_of: tuple[np.ndarray, ...]
+    blocks: tuple[BlockPlan, ...]
 
 
 @lru_cache(maxsize=32)
-def _compile(spec: FisSpec) -> _Compiled:
-    grids, tables, plans, rules_of, sets_of = [], [], [], [], []
+def _compile(spec: FisSpec, matlab: bool = False) -> _Compiled:
+    """Grids, tables and fast-path plans; ``matlab``: centroid plans for MATLAB's discrete
+    ``sum(x mu) / sum(mu)`` instead of the polyline's integrals."""
+    grids, tables, plans, rules_of, sets_of, blocks = [], [], [], [], [], []
     for j, var in enumerate(spec.outputs):
         grid = output_grid(var, spec.resolution)
         table = grid_memberships(var, spec.resolution)
-        area_w, moment_w = centroid_weights(grid)
+        area_w, moment_w = (np.ones(grid.size), grid) if matlab else centroid_weights(grid)
         grids.append(grid)
         tables.append(table)
         plans.append(plan_output(table, area_w, moment_w))
+        blocks.append(plan_blocks(table))
         pairs = [
             (r, rule.consequents[j])
             for r, rule in enumerate(spec.rules)
@@ -96,7 +101,9 @@ def _compile(spec: FisSpec) -> _Compiled:
         ]
         rules_of.append(np.array([p[0] for p in pairs], dtype=np.intp))
         sets_of.append(np.array([p[1] for p in pairs], dtype=np.intp))
-    return _Compiled(tuple(grids), tuple(tables), tuple(plans), tuple(rules_of), tuple(sets_of))
+    return _Compiled(
+        tuple(grids), tuple(tables), tuple(plans), tuple(rules_of), tuple(sets_of), tuple(blocks)
+    )
 
 
 def _fuzzify_t(spec: FisSpec, x_clipped: np.ndarray) -> list[np.ndarray]:
@@ -179,15 +186,27 @@ def aggregate_dense(spec: FisSpec, strengths: np.ndarray, j: int) -> np.ndarray:
 
 
 def fast_path_applies(spec: FisSpec) -> bool:
-    """True if :mod:`octofuzz.golden.fast_centroid` covers the spec (centroid, and min implication
-    or sum aggregation, and not too many overlapping output sets; Mamdani only)."""
-    if spec.is_sugeno or spec.defuzz != "centroid":
-        return False
-    if spec.implication == "prod" and spec.aggregation == "max":
+    """True: the fast path covers every spec (every operator, membership shape, defuzzifier,
+    both modes, Sugeno). Kept for callers that ask; ``method="fast"`` never refuses."""
+    return True
+
+
+def _centroid_planned(spec: FisSpec, plan: OutputPlan) -> bool:
+    """Centroid from :mod:`octofuzz.golden.fast_centroid`'s prefix sums (no sampling): min
+    implication, or sum aggregation; with max aggregation, not too many overlapping sets."""
+    if spec.defuzz != "centroid":
         return False
     if spec.aggregation == "max":
-        return all(plan.max_min_ok for plan in _compile(spec).plans)
+        return spec.implication == "min" and plan.max_min_ok
     return True
+
+
+def _needs_full_grid(spec: FisSpec, compiled: _Compiled) -> bool:
+    """The fast path samples the aggregate on the whole grid (set by set) for the bisector and
+    for a centroid the prefix sums do not cover."""
+    if spec.defuzz == "bisector":
+        return True
+    return spec.defuzz == "centroid" and not all(_centroid_planned(spec, p) for p in compiled.plans)
 
 
 def _levels_t(strengths_t: np.ndarray, rules: np.ndarray, sets: np.ndarray, n_sets: int):
@@ -202,8 +221,8 @@ def _levels_t(strengths_t: np.ndarray, rules: np.ndarray, sets: np.ndarray, n_se
     return levels
 
 
-def _fast_output(spec: FisSpec, compiled: _Compiled, strengths_t: np.ndarray, j: int):
-    """Area and moment of output ``j``'s aggregated set, without sampling it."""
+def _fast_centroid(spec: FisSpec, compiled: _Compiled, strengths_t: np.ndarray, j: int):
+    """Area and moment of output ``j``'s aggregated set (prefix sums, no sampling)."""
     plan = compiled.plans[j]
     rules, sets = compiled.rules_of[j], compiled.sets_of[j]
     n = strengths_t.shape[1]
@@ -226,6 +245,55 @@ def _fast_output(spec: FisSpec, compiled: _Compiled, strengths_t: np.ndarray, j:
         if plan.live[s]:
             fired |= w > 0.0
     return area, moment, ~fired
+
+
+def _from_maximisers(defuzz: str, matlab: bool, grid: np.ndarray, m, n: int) -> np.ndarray:
+    """mom / som / lom of the rows from their maximisers (as the dense path
+    defines them: :mod:`octofuzz.golden.defuzz`)."""
+    x = grid[m.idx]
+    if defuzz == "mom":
+        count = np.bincount(m.rows, minlength=n)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.bincount(m.rows, weights=x, minlength=n) / count
+    rows, idx = m.rows, m.idx
+    if matlab:  # of the maximisers, smallest / largest |x|; the first in grid order on a tie
+        key = np.abs(x)
+        best = np.full(n, np.inf if defuzz == "som" else -np.inf)
+        (np.minimum if defuzz == "som" else np.maximum).at(best, rows, key)
+        tie = key == best[rows]
+        rows, idx = rows[tie], idx[tie]
+        defuzz = "som"
+    if defuzz == "som":
+        pick = np.full(n, grid.size - 1)
+        np.minimum.at(pick, rows, idx)
+    else:
+        pick = np.zeros(n, dtype=np.intp)
+        np.maximum.at(pick, rows, idx)
+    return grid[pick]
+
+
+def _fast_output(spec: FisSpec, compiled: _Compiled, strengths_t: np.ndarray, j: int, matlab):
+    """``(value, empty)`` of output ``j`` on the fast path (see :func:`infer`)."""
+    plan = compiled.plans[j]
+    if _centroid_planned(spec, plan):
+        area, moment, none = _fast_centroid(spec, compiled, strengths_t, j)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return moment / area, none
+    agg = ChunkAggregate(
+        strengths_t,
+        compiled.rules_of[j],
+        compiled.sets_of[j],
+        compiled.tables[j],
+        spec.implication,
+        spec.aggregation,
+    )
+    grid = compiled.grids[j]
+    defuzz = (MATLAB_DEFUZZERS if matlab else DEFUZZERS)[spec.defuzz]
+    if spec.defuzz in ("centroid", "bisector"):
+        y = agg.full()
+        return defuzz(grid, y), empty_rows(y)
+    m = maximisers(agg, compiled.blocks[j])
+    return _from_maximisers(spec.defuzz, matlab, grid, m, agg.n), m.empty
 
 
 def _check_batch(spec: FisSpec, x) -> np.ndarray:
@@ -273,18 +341,52 @@ MODES = ("exact", "matlab")
 MATLAB_POINTS = 101
 
 
+def _sugeno_fast(spec: FisSpec, strengths_t: np.ndarray, x_clipped: np.ndarray, j: int):
+    """:func:`_sugeno_output` with each consequent's level computed once per set (not per
+    rule) and the sums as matrix products: equal to it within float rounding."""
+    var = spec.outputs[j]
+    rules = [r for r, rule in enumerate(spec.rules) if rule.consequents[j] is not None]
+    n = strengths_t.shape[1]
+    if not rules:
+        return np.zeros(n), np.ones(n, dtype=bool)
+    sets = np.array([spec.rules[r].consequents[j] for r in rules])
+    levels = np.empty((len(var.sets), n))
+    for k, fs in enumerate(var.sets):
+        if fs.shape == "constant":
+            levels[k] = fs.params[0]
+        else:
+            levels[k] = x_clipped @ np.asarray(fs.params[:-1]) + fs.params[-1]
+    w = strengths_t[rules]  # (R, n)
+    num = np.einsum("rn,rn->n", w, levels[sets])
+    den = w.sum(axis=0)
+    empty = ~(den > 0.0)
+    if spec.defuzz == "wtsum":
+        return num, empty
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return num / den, empty
+
+
 def infer(spec: FisSpec, x, *, method: str = "auto", mode: str = "exact") -> InferenceResult:
     """Evaluate ``spec`` at the rows of ``x`` (float ``(n, n_inputs)``).
 
-    ``method``: ``"auto"`` (fast where it applies), ``"fast"`` (error if it does not
-    apply) or ``"dense"`` (always the naive sampled path).
+    ``method``: ``"auto"`` and ``"fast"`` (the same: the fast path covers every spec) or
+    ``"dense"`` (always the naive sampled path). The fast path:
+
+    - centroid: :mod:`octofuzz.golden.fast_centroid`'s prefix sums (min implication, or sum
+      aggregation; no sampling at all), else the aggregate sampled set by set (not rule by
+      rule; bit for bit the dense aggregate with max aggregation);
+    - bisector: the aggregate sampled set by set, then the dense bisector;
+    - mom / som / lom: the maximisers found from block bounds
+      (:func:`octofuzz.golden.fast_defuzz.maximisers`), the whole grid only for rows whose
+      maximum the bounds cannot isolate;
+    - Sugeno: each consequent level once per set, sums as matrix products.
 
     ``mode="matlab"`` reproduces MATLAB's ``evalfis`` for a Mamdani system: the output
     range sampled at :data:`MATLAB_POINTS` points (whatever ``resolution`` says), the
     discrete centroid ``sum(x mu) / sum(mu)``, MATLAB's bisector, and ``som`` / ``lom``
     as the maximiser smallest / largest in absolute value
-    (:data:`octofuzz.golden.defuzz.MATLAB_DEFUZZERS`); always the dense path. A Sugeno
-    system evaluates the same in both modes.
+    (:data:`octofuzz.golden.defuzz.MATLAB_DEFUZZERS`), on either path. A Sugeno system
+    evaluates the same in both modes.
     """
     x = _check_batch(spec, x)
     if method not in ("auto", "fast", "dense"):
@@ -293,18 +395,8 @@ def infer(spec: FisSpec, x, *, method: str = "auto", mode: str = "exact") -> Inf
         raise ValueError(f"unknown mode {mode!r}")
     matlab = mode == "matlab" and not spec.is_sugeno
     if matlab:
-        if method == "fast":
-            raise ValueError("mode 'matlab' evaluates on the dense path only")
         spec = replace(spec, resolution=MATLAB_POINTS)
-        method = "dense"
-    if spec.is_sugeno and method == "fast":
-        raise ValueError("the fast path does not cover Sugeno systems")
-    use_fast = fast_path_applies(spec) if method == "auto" else method == "fast"
-    if use_fast and not fast_path_applies(spec):
-        raise ValueError(
-            f"the fast path does not cover this spec ({spec.defuzz}, "
-            f"{spec.implication} implication, {spec.aggregation} aggregation)"
-        )
+    use_fast = method != "dense"
     lo = np.array([v.lo for v in spec.inputs])
     hi = np.array([v.hi for v in spec.inputs])
     saturated = (x < lo) | (x > hi)
@@ -316,19 +408,20 @@ def infer(spec: FisSpec, x, *, method: str = "auto", mode: str = "exact") -> Inf
         chunk = _FAST_CHUNK_ROWS
         compiled = None
     else:
-        chunk = _FAST_CHUNK_ROWS if use_fast else max(1, _DENSE_CHUNK_CELLS // spec.resolution)
-        compiled = _compile(spec)
+        compiled = _compile(spec, matlab)
+        dense_chunk = max(1, _DENSE_CHUNK_CELLS // spec.resolution)
+        full = not use_fast or _needs_full_grid(spec, compiled)
+        chunk = dense_chunk if full else _FAST_CHUNK_ROWS
     defuzzers = MATLAB_DEFUZZERS if matlab else DEFUZZERS
     for start in range(0, n, chunk):
         stop = min(n, start + chunk)
         strengths_t = _rule_strengths_t(spec, _fuzzify_t(spec, clipped[start:stop]))
         for j, var in enumerate(spec.outputs):
             if spec.is_sugeno:
-                value, none = _sugeno_output(spec, strengths_t, clipped[start:stop], j)
+                sugeno = _sugeno_fast if use_fast else _sugeno_output
+                value, none = sugeno(spec, strengths_t, clipped[start:stop], j)
             elif use_fast:
-                area, moment, none = _fast_output(spec, compiled, strengths_t, j)
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    value = moment / area
+                value, none = _fast_output(spec, compiled, strengths_t, j, matlab)
             else:
                 agg = aggregate_dense(spec, strengths_t.T, j)
                 none = empty_rows(agg)

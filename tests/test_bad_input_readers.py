@@ -15,6 +15,7 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 from bad_input import assert_refused
 from readers_fixtures import CONFIG, CSV, FIS, SPEC, rename_input_b, rename_output_y
@@ -546,20 +547,22 @@ def test_eval_refuses_option(tmp_path, capsys, args, field):
     assert_refused(argv, field=field, capsys=capsys, keep=[tmp_path])
 
 
-def test_eval_method_fast_on_a_spec_it_does_not_cover(tmp_path, capsys):
+def test_eval_method_fast_covers_prod_implication(tmp_path, capsys):
+    """The fast path covers every spec (issue 17): ``--method fast`` on prod implication with
+    max aggregation, which it once refused, now evaluates, equal to ``--method dense``."""
+    from octofuzz.cli import main
+    from octofuzz.golden.csv_io import read_columns
+
     _write_inputs(
         tmp_path, spec=spec_edit("resolution = 101", 'resolution = 101\nimplication = "prod"')
     )
-    argv = [
-        "eval",
-        "--spec",
-        tmp_path / "s.toml",
-        "--input",
-        tmp_path / "in.csv",
-        "--method",
-        "fast",
-    ]
-    assert_refused(argv, field="--method fast", capsys=capsys, keep=[tmp_path])
+    outs = {}
+    for method in ("fast", "dense"):
+        out = tmp_path / f"{method}.csv"
+        argv = ["eval", "--spec", str(tmp_path / "s.toml"), "--input", str(tmp_path / "in.csv")]
+        assert main([*argv, "--method", method, "--output", str(out)]) == 0
+        outs[method] = read_columns(out, ["y"])
+    np.testing.assert_allclose(outs["fast"], outs["dense"], rtol=0, atol=1e-9)
 
 
 # ----------------------------------------------------------------------------------- quant

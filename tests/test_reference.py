@@ -102,8 +102,8 @@ def test_empty_batch_and_bad_shapes():
         infer(spec, np.zeros(3))
     with pytest.raises(ValueError, match="NaN"):
         infer(spec, np.array([[0.0, np.nan]]))
-    with pytest.raises(ValueError, match="fast path does not cover"):
-        infer(dataclasses.replace(spec, defuzz="mom"), np.zeros((1, 2)), method="fast")
+    with pytest.raises(ValueError, match="unknown method"):
+        infer(spec, np.zeros((1, 2)), method="quick")
 
 
 FAST = [

@@ -49,13 +49,14 @@ def register(tree) -> None:
         "--method",
         choices=("auto", "fast", "dense"),
         default="auto",
-        help="float reference path: auto (default), fast (prefix sums) or dense (naive sampling)",
+        help="float reference path: auto (default) or fast (the same: every spec has the fast "
+        "path) or dense (naive sampling of every rule's implied set)",
     )
     p.add_argument(
         "--matlab",
         action="store_true",
         help="MATLAB evalfis semantics: 101 output points, discrete centroid, MATLAB's "
-        "bisector and som/lom (float reference, dense path)",
+        "bisector and som/lom (float reference)",
     )
     p.set_defaults(func=run)
 
@@ -89,25 +90,12 @@ def _evaluate(spec, args, x):
     if args.matlab:
         if args.fixed is not None:
             raise UserError("--matlab: evaluates the float reference, not with --fixed")
-        if args.method == "fast":
-            raise UserError("--method fast: --matlab evaluates on the dense path only")
         from octofuzz.golden.reference import evaluate_reference
 
-        return evaluate_reference(spec, x, method="auto", mode="matlab")
+        return evaluate_reference(spec, x, method=args.method, mode="matlab")
     if args.fixed is None:
-        from octofuzz.golden.reference import evaluate_reference, fast_path_applies
+        from octofuzz.golden.reference import evaluate_reference
 
-        if args.method == "fast" and not fast_path_applies(spec):
-            what = (
-                "a Sugeno system"
-                if spec.is_sugeno
-                else f"{spec.defuzz}, {spec.implication} implication, {spec.aggregation} "
-                "aggregation"
-            )
-            raise UserError(
-                f"--method fast: the fast path does not cover spec {spec.name!r} "
-                f"({what}); use --method auto or dense"
-            )
         return evaluate_reference(spec, x, method=args.method)
     if args.method != "auto":
         raise UserError(
