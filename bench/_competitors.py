@@ -111,6 +111,8 @@ def _fll(spec: dict) -> str:
             "  lock-range: true",
         ]
         for name, (shape, *params) in var["sets"].items():
+            if shape == "gbell":  # fuzzylite Bell(center, width, slope)
+                params = [params[2], params[0], params[1]]
             out.append(f"  term: {name} {_FL_SHAPES[shape]} {' '.join(map(str, params))}")
     for var in spec["outputs"]:
         lo, hi = var["range"]

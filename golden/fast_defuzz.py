@@ -78,6 +78,7 @@ class ChunkAggregate:
         self.impl_min = implication == "min"
         self.sum = aggregation == "sum"
         self.rules_w = strengths_t[rules]  # (R, n)
+        self.rules_w_t = np.ascontiguousarray(self.rules_w.T)  # (n, R)
         self.sets = sets
         n_sets = table.shape[0]
         self.levels = None
@@ -96,9 +97,11 @@ class ChunkAggregate:
     def upper(self, block_max: np.ndarray) -> np.ndarray:
         """``(n, n_blocks)``: at least the aggregate's value anywhere in the block (to
         rounding)."""
-        if self.sum and not self.impl_min:
-            return self.levels_t @ block_max
         ub = np.zeros((self.n, block_max.shape[1]))
+        if self.sum and not self.impl_min:  # not a matrix product: BLAS threads cost more here
+            for s in self.live:
+                ub += self.levels[s][:, None] * block_max[s]
+            return ub
         if self.sum:
             for k, s in enumerate(self.sets):
                 ub += np.minimum(self.rules_w[k][:, None], block_max[s])
@@ -129,10 +132,10 @@ class ChunkAggregate:
         """The dense path's aggregate at the (row, sample) pairs (1-D), bit for bit."""
         if not self.sum:  # max is exact in any order; levels 0 give 0
             return self._impl(self.levels_t[rows], plan.padded_t[idx]).max(axis=1, initial=0.0)
-        terms = self._impl(self.rules_w[:, rows], plan.padded_t[idx][:, self.sets].T)
+        terms = self._impl(self.rules_w_t[rows], plan.padded_t[idx][:, self.sets])
         acc = np.zeros(len(rows))
-        for term in terms:  # the dense path's rule order
-            acc = acc + term
+        for k in range(terms.shape[1]):  # the dense path's rule order
+            acc = acc + terms[:, k]
         return acc
 
     def full(self, rows: np.ndarray | None = None, *, exact: bool = False) -> np.ndarray:
@@ -193,21 +196,29 @@ def maximisers(agg: ChunkAggregate, plan: BlockPlan) -> Maximisers:
     if ub.shape[1] == 0:
         return Maximisers(np.ones(n, dtype=bool), np.zeros(0, np.intp), np.zeros(0, np.intp))
     empty = ~(ub.max(axis=1) > 0.0)
-    low = agg.approx_blocks(plan, np.arange(n), np.argmax(ub, axis=1)).max(axis=1)
+    first = np.argmax(ub, axis=1)
+    vals0 = agg.approx_blocks(plan, np.arange(n), first)
+    low = vals0.max(axis=1)
     cand = (ub >= (low * (1.0 - SLACK))[:, None]) & ~empty[:, None]
+    cand[np.arange(n), first] = False  # evaluated already
     rows_b, blocks = np.nonzero(cand)
     vals_b = agg.approx_blocks(plan, rows_b, blocks)
-    high = np.zeros(n)
-    if rows_b.size:
-        starts = np.flatnonzero(np.r_[True, rows_b[1:] != rows_b[:-1]])
-        high[rows_b[starts]] = np.maximum.reduceat(vals_b.max(axis=1), starts)
-    sel = vals_b >= (high[rows_b] * (1.0 - SLACK))[:, None]
-    if agg.approx_is_exact:
-        sel = vals_b == high[rows_b][:, None]
-    k_b, k_s = np.nonzero(sel)
-    rows, idx = rows_b[k_b], blocks[k_b] * BLOCK + k_s
+    high = np.maximum(low, _segment_max(vals_b.max(axis=1, initial=0.0), rows_b, n))
+    found = []
+    for r, b, v in ((np.arange(n), first, vals0), (rows_b, blocks, vals_b)):
+        if agg.approx_is_exact:
+            sel = v == high[r][:, None]
+        else:
+            sel = v >= (high[r] * (1.0 - SLACK))[:, None]
+        sel &= ~empty[r][:, None]
+        k_b, k_s = np.nonzero(sel)
+        found.append((r[k_b], b[k_b] * BLOCK + k_s))
+    rows = np.concatenate([f[0] for f in found])
+    idx = np.concatenate([f[1] for f in found])
     if agg.approx_is_exact:
         return Maximisers(empty, rows, idx)
     ex = agg.exact(plan, rows, idx)
-    keep = ex == _segment_max(ex, rows, n)[rows]
+    best = np.zeros(n)
+    np.maximum.at(best, rows, ex)
+    keep = ex == best[rows]
     return Maximisers(empty, rows[keep], idx[keep])

@@ -25,10 +25,11 @@ row. For specs where every rule concludes on every output (like ``paper``) the
 flag means exactly "no rule fired".
 
 Two evaluation paths give the same numbers (to float rounding): the plain
-*dense* one (sample every implied set of every rule, chunk by chunk) and, for
-centroid with min implication or with sum aggregation, the *fast* one of
-:mod:`octofuzz.golden.fast_centroid` (prefix sums, no per-row sampling). ``method``
-selects one; ``"auto"`` takes the fast one where it applies.
+*dense* one (sample every implied set of every rule, chunk by chunk) and the *fast* one,
+which covers every spec (:func:`infer` lists how: prefix sums of
+:mod:`octofuzz.golden.fast_centroid` for the centroid, block-bounded maximisers of
+:mod:`octofuzz.golden.fast_defuzz` for mom / som / lom, the aggregate sampled set by set
+for the rest). ``method`` selects one; ``"auto"`` is the fast one.
 """
 
 from __future__ import annotations
