@@ -128,6 +128,10 @@ def _peer(python: str, spec, x: np.ndarray, rows: int, tag: str) -> dict:
     return json.loads(res_json.read_text())["pyfuzzylite"]
 
 
+def _ratio(r: float) -> str:
+    return f"{r:.2f}x" if r < 10 else f"{r:,.0f}x"
+
+
 def main() -> int:
     from octofuzz.golden.csv_io import read_columns, write_columns
     from octofuzz.golden.reference import infer
@@ -209,8 +213,8 @@ def main() -> int:
         ratio_cpu = (ROWS / min(cpus)) / (peer["rows"] / peer["cpu_seconds"])
         verdict = "met" if min(ratio_wall, ratio_cpu) >= GOAL else "NOT met"
         print(
-            f"ratio octofuzz eval / pyfuzzylite ({tag}): {ratio_wall:,.0f}x wall, "
-            f"{ratio_cpu:,.0f}x cpu; goal >= {GOAL:.0f}x: {verdict}"
+            f"ratio octofuzz eval / pyfuzzylite ({tag}): {_ratio(ratio_wall)} wall, "
+            f"{_ratio(ratio_cpu)} cpu; goal >= {GOAL:.0f}x: {verdict}"
         )
     return status
 

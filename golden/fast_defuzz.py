@@ -29,10 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["BLOCK", "SLACK", "BlockPlan", "plan_blocks", "ChunkAggregate", "maximisers"]
+__all__ = ["BLOCK", "GROUP", "SLACK", "BlockPlan", "plan_blocks", "ChunkAggregate", "maximisers"]
 
 #: Samples per block of the upper bounds.
 BLOCK = 16
+#: Blocks per coarse block (the first level of the bounds).
+GROUP = 4
 #: Relative margin between the maximum found and the bound of any block left out.
 SLACK = 1e-9
 
@@ -45,19 +47,25 @@ class BlockPlan:
     block_max: np.ndarray  # (n_sets, n_blocks)
     padded_t: np.ndarray  # (n_blocks * BLOCK, n_sets): a sample's memberships contiguous
     blocks_t: np.ndarray  # (n_blocks, BLOCK, n_sets): the same, block by block
+    coarse_max: np.ndarray  # (n_sets, n_coarse): maxima over GROUP blocks
+    groups_t: np.ndarray  # (n_coarse, GROUP, n_sets): block maxima, coarse block by coarse block
 
 
 def plan_blocks(table: np.ndarray) -> BlockPlan:
     n_sets, g = table.shape
-    n_blocks = -(-g // BLOCK)
+    n_coarse = -(-g // (BLOCK * GROUP))
+    n_blocks = n_coarse * GROUP
     padded = np.zeros((n_sets, n_blocks * BLOCK))
     padded[:, :g] = table
     padded_t = np.ascontiguousarray(padded.T)
+    block_max = padded.reshape(n_sets, n_blocks, BLOCK).max(axis=2)
     return BlockPlan(
         padded,
-        padded.reshape(n_sets, n_blocks, BLOCK).max(axis=2),
+        block_max,
         padded_t,
         padded_t.reshape(n_blocks, BLOCK, n_sets),
+        block_max.reshape(n_sets, n_coarse, GROUP).max(axis=2),
+        np.ascontiguousarray(block_max.T).reshape(n_coarse, GROUP, n_sets),
     )
 
 
@@ -117,13 +125,22 @@ class ChunkAggregate:
     def approx_blocks(self, plan: BlockPlan, rows: np.ndarray, blocks: np.ndarray) -> np.ndarray:
         """``(m, BLOCK)``: the samples of block ``blocks[k]`` of row ``rows[k]``; exact, except
         ``sum`` with ``prod`` (per set, not per rule: within a few ulp)."""
-        tables = plan.blocks_t[blocks]  # (m, BLOCK, n_sets)
+        return self._evaluate(plan.blocks_t[blocks], rows)
+
+    def block_bounds(self, plan: BlockPlan, rows: np.ndarray, coarse: np.ndarray) -> np.ndarray:
+        """``(m, GROUP)``: :meth:`upper` of the blocks of coarse block ``coarse[k]``, row
+        ``rows[k]`` (the aggregate's formula applied to the sets' block maxima)."""
+        return self._evaluate(plan.groups_t[coarse], rows)
+
+    def _evaluate(self, tables: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """The aggregate's formula on ``tables`` ``(m, k, n_sets)``, row ``rows[i]`` for
+        ``tables[i]``."""
         if self.sum and not self.impl_min:
             return np.einsum("ms,mks->mk", self.levels_t[rows], tables)
         if not self.sum:
             return self._impl(self.levels_t[rows][:, None, :], tables).max(axis=2, initial=0.0)
         w = self.rules_w[:, rows][:, :, None]  # (R, m, 1)
-        acc = np.zeros((len(rows), BLOCK))
+        acc = np.zeros(tables.shape[:2])
         for k, s in enumerate(self.sets):  # the dense path's rule order
             acc = acc + self._impl(w[k], tables[:, :, s])
         return acc
@@ -184,28 +201,36 @@ def maximisers(agg: ChunkAggregate, plan: BlockPlan) -> Maximisers:
     """Every sample where each row's aggregate reaches its maximum (bit for bit the dense
     path's ``mu == mu.max()``).
 
-    1. Bounds ``ub`` per block; the samples of the block with the largest bound give a
-       lower bound ``low`` of the row's maximum.
-    2. Candidates: every block whose bound reaches ``low`` (less :data:`SLACK`); no sample
-       elsewhere can reach the maximum. The aggregate is evaluated there (per set).
+    1. Bounds ``ub`` per coarse block (:data:`GROUP` blocks); in the one of the largest
+       bound, the samples of its block of the largest bound give a lower bound ``low`` of
+       the row's maximum.
+    2. Candidates: every block whose bound reaches ``low`` (less :data:`SLACK`), found in
+       the coarse blocks whose bound does; no sample elsewhere can reach the maximum. The
+       aggregate is evaluated there (per set).
     3. Samples within :data:`SLACK` of the largest value found are evaluated exactly (the
        dense path's rule order) and those equal to the row's exact maximum kept.
     """
     n = agg.n
-    ub = agg.upper(plan.block_max)
+    ub = agg.upper(plan.coarse_max)  # (n, n_coarse)
     if ub.shape[1] == 0:
         return Maximisers(np.ones(n, dtype=bool), np.zeros(0, np.intp), np.zeros(0, np.intp))
     empty = ~(ub.max(axis=1) > 0.0)
-    first = np.argmax(ub, axis=1)
-    vals0 = agg.approx_blocks(plan, np.arange(n), first)
+    every = np.arange(n)
+    top = np.argmax(ub, axis=1)
+    first = top * GROUP + np.argmax(agg.block_bounds(plan, every, top), axis=1)
+    vals0 = agg.approx_blocks(plan, every, first)
     low = vals0.max(axis=1)
-    cand = (ub >= (low * (1.0 - SLACK))[:, None]) & ~empty[:, None]
-    cand[np.arange(n), first] = False  # evaluated already
-    rows_b, blocks = np.nonzero(cand)
+    cut = low * (1.0 - SLACK)
+    rows_c, coarse = np.nonzero((ub >= cut[:, None]) & ~empty[:, None])
+    fine = agg.block_bounds(plan, rows_c, coarse) >= cut[rows_c][:, None]
+    k_c, k_f = np.nonzero(fine)
+    rows_b, blocks = rows_c[k_c], coarse[k_c] * GROUP + k_f
+    again = blocks == first[rows_b]  # evaluated already
+    rows_b, blocks = rows_b[~again], blocks[~again]
     vals_b = agg.approx_blocks(plan, rows_b, blocks)
     high = np.maximum(low, _segment_max(vals_b.max(axis=1, initial=0.0), rows_b, n))
     found = []
-    for r, b, v in ((np.arange(n), first, vals0), (rows_b, blocks, vals_b)):
+    for r, b, v in ((every, first, vals0), (rows_b, blocks, vals_b)):
         if agg.approx_is_exact:
             sel = v == high[r][:, None]
         else:

@@ -60,6 +60,7 @@ __all__ = [
 
 _DENSE_CHUNK_CELLS = 1 << 21  # rows * samples per dense chunk (16 MiB of float64)
 _FAST_CHUNK_ROWS = 1 << 14
+_MAXIMISER_CHUNK_ROWS = 1 << 13  # mom / som / lom: measured best of 2^10..2^14
 
 
 @dataclass(frozen=True)
@@ -412,7 +413,12 @@ def infer(spec: FisSpec, x, *, method: str = "auto", mode: str = "exact") -> Inf
         compiled = _compile(spec, matlab)
         dense_chunk = max(1, _DENSE_CHUNK_CELLS // spec.resolution)
         full = not use_fast or _needs_full_grid(spec, compiled)
-        chunk = dense_chunk if full else _FAST_CHUNK_ROWS
+        if full:
+            chunk = dense_chunk
+        elif spec.defuzz in ("mom", "som", "lom"):
+            chunk = _MAXIMISER_CHUNK_ROWS
+        else:
+            chunk = _FAST_CHUNK_ROWS
     defuzzers = MATLAB_DEFUZZERS if matlab else DEFUZZERS
     for start in range(0, n, chunk):
         stop = min(n, start + chunk)
