@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: MIT
 """Time scikit-fuzzy and pyfuzzylite on a spec; runs INSIDE build/bench-venv (numpy < 2).
 
+Mamdani specs go to both (scikit-fuzzy only for min/min/max); a Sugeno spec
+(``type = "sugeno"``: constant / linear consequents, wtaver / wtsum) to pyfuzzylite's
+Takagi-Sugeno engine only. ``N_SKFUZZY = 0`` skips scikit-fuzzy.
+
 Usage: ``python _competitors.py SPEC.json X.npy N_SKFUZZY N_FUZZYLITE OUT.json``.
 ``SPEC.json`` is ``octofuzz.golden.spec_toml.spec_to_mapping(spec)``; only numpy, scikit-fuzzy,
 networkx and pyfuzzylite are imported (never golden/, whose numpy is 2.x).
