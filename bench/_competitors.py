@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: MIT
 """Time scikit-fuzzy and pyfuzzylite on a spec; runs INSIDE build/bench-venv (numpy < 2).
 
+Mamdani specs go to both (scikit-fuzzy only for min/min/max); a Sugeno spec
+(``type = "sugeno"``: constant / linear consequents, wtaver / wtsum) to pyfuzzylite's
+Takagi-Sugeno engine only. ``N_SKFUZZY = 0`` skips scikit-fuzzy.
+
 Usage: ``python _competitors.py SPEC.json X.npy N_SKFUZZY N_FUZZYLITE OUT.json``.
 ``SPEC.json`` is ``octofuzz.golden.spec_toml.spec_to_mapping(spec)``; only numpy, scikit-fuzzy,
 networkx and pyfuzzylite are imported (never golden/, whose numpy is 2.x).
@@ -33,8 +37,12 @@ def run_skfuzzy(spec: dict, x: np.ndarray) -> dict:
     from skfuzzy import control as ctrl
 
     fis = spec["fis"]
+    if fis.get("type") == "sugeno":
+        return {"skipped": "scikit-fuzzy has no Sugeno (TSK) systems"}
     if (fis["and"], fis["implication"], fis["aggregation"]) != ("min", "min", "max"):
         return {"skipped": "benchmark builds scikit-fuzzy for min/min/max only"}
+    if len(x) == 0:
+        return {"skipped": "not asked for (0 rows)"}
     start = time.perf_counter()
     ants, cons = [], []
     for var in spec["inputs"]:
@@ -87,6 +95,7 @@ _FL_SHAPES = {
 
 def _fll(spec: dict) -> str:
     fis = spec["fis"]
+    sugeno = fis.get("type") == "sugeno"
     norm = {"min": "Minimum", "prod": "AlgebraicProduct"}
     agg = {"max": "Maximum", "sum": "UnboundedSum"}
     defuzz = {
@@ -106,9 +115,27 @@ def _fll(spec: dict) -> str:
             "  lock-range: true",
         ]
         for name, (shape, *params) in var["sets"].items():
+            if shape == "gbell":  # fuzzylite Bell(center, width, slope)
+                params = [params[2], params[0], params[1]]
             out.append(f"  term: {name} {_FL_SHAPES[shape]} {' '.join(map(str, params))}")
     for var in spec["outputs"]:
         lo, hi = var["range"]
+        if sugeno:  # Takagi-Sugeno: no aggregation, weighted average / sum of the levels
+            kind = "WeightedAverage" if fis["defuzz"] == "wtaver" else "WeightedSum"
+            out += [
+                f"OutputVariable: {var['name']}",
+                "  enabled: true",
+                f"  range: {lo} {hi}",
+                "  lock-range: false",
+                "  aggregation: none",
+                f"  defuzzifier: {kind} TakagiSugeno",
+                f"  default: {(lo + hi) / 2}",
+                "  lock-previous: false",
+            ]
+            for name, (shape, *params) in var["sets"].items():
+                term = "Constant" if shape == "constant" else "Linear"
+                out.append(f"  term: {name} {term} {' '.join(map(repr, params))}")
+            continue
         out += [
             f"OutputVariable: {var['name']}",
             "  enabled: true",
@@ -128,7 +155,7 @@ def _fll(spec: dict) -> str:
         "  enabled: true",
         f"  conjunction: {norm[fis['and']]}",
         "  disjunction: Maximum",
-        f"  implication: {norm[fis['implication']]}",
+        "  implication: none" if sugeno else f"  implication: {norm[fis['implication']]}",
         "  activation: General",
     ]
     names_in = [v["name"] for v in spec["inputs"]]
