@@ -6,7 +6,7 @@ import pytest
 
 from octofuzz.vision.decide import decide_blocks
 from octofuzz.vision.params import DEFAULT_PARAMS
-from octofuzz.vision.segment import find_limits, ternary_value
+from octofuzz.vision.segment import find_limits, normalise_band, ternary_value
 
 # Figure 8, pixel values as printed, segments left to right.
 FIG8_LEFT = [1, 0.2, 0.1, 0.5, 0.3, 0.7, 0.6, 0.4, 0.23, 0.7, 0.1]
@@ -145,3 +145,30 @@ def test_weak_limits_of_a_worn_block_are_kept_under_perspective(seed):
     assert not np.any(np.abs(hard[:, None] - edges[[5, 6]][None, :]) <= 3)
     between = hard[(hard > edges[4] + 3) & (hard < edges[7] - 3)]
     assert len(between) == 1
+
+
+def _band_with_worn_end(rng, first: float):
+    """A band of 10 blocks under perspective: the first two 60 columns long, the others
+    40 (the median block width, 40, is what the normalisation window is sized by). The
+    first block's level is ``first`` (0.5 = bare concrete: a fully worn white block),
+    then black, white, ..., with a little noise."""
+    levels = [first] + [0.08 if k % 2 else 0.9 for k in range(1, 10)]
+    widths = [60, 60] + [40] * 8
+    row = np.concatenate([np.full(n, v, np.float32) for v, n in zip(levels, widths, strict=True)])
+    band = row[None, :].repeat(12, axis=0)
+    return band + 0.01 * rng.standard_normal(band.shape).astype(np.float32)
+
+
+def test_worn_block_at_the_strip_end_is_not_read_white():
+    rng = np.random.default_rng(4)
+    band = _band_with_worn_end(rng, 0.5)
+    block = slice(7, 53)  # the first block, its margins trimmed
+    norm = normalise_band(band, 40.0, DEFAULT_PARAMS)
+    assert ternary_value(norm[:, block], DEFAULT_PARAMS) == 0
+    # the window cut by the strip's start holds only the worn block and its black
+    # neighbour: without the floor on its span, bare concrete is that window's white
+    cut = normalise_band(band, 40.0, DEFAULT_PARAMS.with_(norm_end_span=0.0))
+    assert ternary_value(cut[:, block], DEFAULT_PARAMS) == 1
+    # an intact white block at the end is still white
+    intact = normalise_band(_band_with_worn_end(rng, 0.88), 40.0, DEFAULT_PARAMS)
+    assert ternary_value(intact[:, block], DEFAULT_PARAMS) == 1

@@ -105,7 +105,10 @@ class VisionParams:
         [0.98]), which lost it to clipping; then
         intensities are normalised to [0, 1] between the local black and white
         levels (``norm_percentiles`` [(3, 97)] over ``norm_window_blocks`` [4]
-        block widths of band); a pixel is black if <= ``black_max`` [0.25], white
+        block widths of band; where that window is cut by an end of the strip, its
+        span is at least ``norm_end_span`` [0.8] of the band-wide span: a worn block at
+        the end may have no intact white in its cut window); a pixel is black if
+        <= ``black_max`` [0.25], white
         if >= ``white_min`` [0.72], grey in between; a block is 1 / -1 when more
         than ``majority`` [0.5] of its pixels are white / black, else 0.
         ``block_margin`` [0.12]: share of the block width trimmed on each side
@@ -165,6 +168,7 @@ class VisionParams:
     saturated: float = 0.98
     norm_percentiles: tuple[float, float] = (3.0, 97.0)
     norm_window_blocks: float = 4.0
+    norm_end_span: float = 0.8
     black_max: float = 0.25
     white_min: float = 0.72
     majority: float = 0.5

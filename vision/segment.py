@@ -127,7 +127,14 @@ def normalise_band(
 
     Levels are percentiles ``norm_percentiles`` of the band over a sliding window of
     ``norm_window_blocks`` block widths; where the local span is below
-    ``min_contrast`` the band-wide levels are used. Output float32, clipped to [0, 1].
+    ``min_contrast`` the band-wide levels are used. Where the window is cut by an end of
+    the strip, its span (white level minus black level) is at least ``norm_end_span``
+    of the band-wide span: the window is sized by the median block width, and under
+    perspective the blocks at the near end are wider, so a worn block there may have
+    only its black neighbour in its cut window, whose white level is then the worn
+    block's own bare concrete (read as white); inside the strip the window holds an
+    intact white block on at least one side. Output float32,
+    clipped to [0, 1].
     """
     rows, n = band_gray.shape
     plo, phi = params.norm_percentiles
@@ -141,6 +148,9 @@ def normalise_band(
         lo, hi = np.percentile(win, (plo, phi))
         if hi - lo < params.min_contrast:
             lo, hi = g_lo, g_hi
+        cut = c - half < 0 or c + half + 1 > n
+        if cut and hi - lo < params.norm_end_span * (g_hi - g_lo):
+            hi = lo + params.norm_end_span * (g_hi - g_lo)
         lows.append(lo)
         highs.append(hi)
     x = np.arange(n)
