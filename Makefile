@@ -66,10 +66,10 @@ report: $(STAMP)
 report-closed-loop: $(STAMP)
 	$(OCTO) report closed-loop --out build/reports/closed-loop
 
-## make report-vision: a 200-image realistic kerb set (seed 3; tuned on seed 11) and the 106-image horizontal set (seed 1), both front-ends' accuracy per condition, the worst cases annotated
+## make report-vision: a 200-image realistic kerb set (seed 1001, held out; tuned on seeds 11, 21 and 22) and the 106-image horizontal set (seed 1), both front-ends' accuracy per condition, the worst cases annotated
 report-vision: $(STAMP)
-	$(OCTO) dataset curb --realistic --count 200 --seed 3 --out build/datasets/kerb-real-s3
-	$(OCTO) report vision --data build/datasets/kerb-real-s3 --failures 12
+	$(OCTO) dataset curb --realistic --count 200 --seed 1001 --out build/datasets/kerb-real-s1001
+	$(OCTO) report vision --data build/datasets/kerb-real-s1001 --failures 12
 	$(OCTO) dataset curb --count 106 --seed 1 --out build/datasets/curb-s1
 	$(OCTO) report vision --data build/datasets/curb-s1
 
