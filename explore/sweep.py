@@ -14,7 +14,8 @@ Parameters (``PARAMETERS``): ``input.width`` / ``input.frac`` (every input; inte
 fewest that hold the input's range), ``membership.width`` / ``membership.frac`` (``uQ1.F``),
 ``strength.width`` / ``strength.frac`` (``uQ1.G``; follows the membership format unless varied),
 ``output.width`` / ``output.frac`` (every output, integer bits from its range), ``samples`` and
-``lanes`` (centroid), ``architecture``, ``rounding`` (every operation) and ``rounding.<op>``.
+``lanes`` (centroid), ``architecture``, ``membership_unit`` (``rom`` | ``pwl``), ``rounding``
+(every operation) and ``rounding.<op>``.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from octofuzz.golden.errors import ConfigError, UserError
-from octofuzz.golden.fixed.config import ARCHITECTURES, parse_fixed_config
+from octofuzz.golden.fixed.config import ARCHITECTURES, MEMBERSHIP_UNITS, parse_fixed_config
 from octofuzz.golden.fixed.constants import build_constants
 from octofuzz.golden.fixed.quant import QuantReport, quant_errors
 from octofuzz.golden.qformat import MAX_WIDTH, ROUNDING_MODES, QFormat
@@ -82,6 +83,7 @@ PARAMETERS: dict[str, str] = {
     "lanes": "centroid: samples per clock (must divide M; default the base's, or the largest "
     "divisor of M not above it)",
     "architecture": "centroid | wavg",
+    "membership_unit": "rom | pwl (default: rom up to 12-bit inputs, pwl above)",
     "rounding": "every rounding mode at once: truncate | half-up | half-even",
     **{f"rounding.{op}": f"rounding of {op}" for op in _ROUNDING_OPS},
 }
@@ -154,7 +156,9 @@ def parse_vary(text: str) -> Axis:
         vals: tuple = _int_values(name, values)
     else:
         vals = tuple(v.strip() for v in values.split(","))
-        allowed = ARCHITECTURES if name == "architecture" else ROUNDING_MODES
+        allowed = {"architecture": ARCHITECTURES, "membership_unit": MEMBERSHIP_UNITS}.get(
+            name, ROUNDING_MODES
+        )
         for v in vals:
             if v not in allowed:
                 raise UserError(f"--vary {text}: {v!r} is not one of {', '.join(allowed)}")
@@ -270,6 +274,8 @@ def variant_doc(base: dict, spec: FisSpec, assignment: dict) -> dict:
     a = dict(assignment)
     if "architecture" in a:
         fixed["architecture"] = a["architecture"]
+    if "membership_unit" in a:
+        fixed["membership_unit"] = a["membership_unit"]
     arch = fixed.get("architecture")
     for what, key, plural, variables in (
         ("input", "input", "inputs", spec.inputs),

@@ -46,6 +46,7 @@ from octofuzz.hw.fuzzy_common import (
     shape_of,
     stream_signature,
 )
+from octofuzz.hw.membership_unit import dense_fields, membership_read, sparse_fields
 from octofuzz.hw.pipeline import Pipeline, Staged
 from octofuzz.hw.plans import CentroidPlan, lane_slots
 
@@ -526,13 +527,11 @@ class FuzzyCentroidCore(wiring.Component):
             width = (
                 rom.shape[1] * mu_width if sw is None else sw.base_bits[i] + sw.widths[i] * mu_width
             )
-            mem = memory.Memory(shape=unsigned(width), depth=rom.shape[0], init=init)
-            m.submodules[f"mu_rom_{name}"] = mem
-            port = mem.read_port(domain="sync", transparent_for=())
-            m.d.comb += [port.addr.eq(x.as_unsigned()), port.en.eq(ctl.accept)]
+            fields = dense_fields(rom, mu_width) if sw is None else sparse_fields(sw, i, mu_width)
+            read = membership_read(m, name, c, i, init, width, fields, x.as_unsigned(), ctl.accept)
             data = Signal(width, name=f"mu_{name}_q", reset_less=True)  # BRAM output reg
             with m.If(ctl.rom_valid):
-                m.d.sync += data.eq(port.data)
+                m.d.sync += data.eq(read)
             words.append(data)
         return sat, words
 

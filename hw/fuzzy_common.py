@@ -16,11 +16,11 @@ Every number comes from :class:`octofuzz.golden.fixed.FixedConstants`; nothing i
 from __future__ import annotations
 
 from amaranth.hdl import Const, Module, Mux, Value, signed, unsigned
-from amaranth.lib import memory
 from amaranth.lib.wiring import Signature
 
 from octofuzz.golden.errors import ConfigError
 from octofuzz.golden.qformat import QFormat
+from octofuzz.hw.membership_unit import dense_fields, membership_read, sparse_fields
 from octofuzz.hw.payload import fuzzy_payload_layouts, stream_core_signature
 from octofuzz.hw.pipeline import Pipeline, Staged
 from octofuzz.hw.plans import ROM_STAGE, SparseWindows
@@ -108,11 +108,18 @@ def build_front_end(m: Module, p: Pipeline, c, x_ports) -> tuple[list[Staged], l
             for s, v in enumerate(row):
                 word |= int(v) << (s * mu_width)
             init.append(word)
-        mem = memory.Memory(shape=unsigned(n_sets * mu_width), depth=rom.shape[0], init=init)
-        m.submodules[f"mu_rom_{name}"] = mem
-        port = mem.read_port(domain="sync", transparent_for=())
-        m.d.comb += [port.addr.eq(x.as_unsigned()), port.en.eq(p.en)]
-        data = p.reg(port.data, name=f"mu_{name}_q")  # BRAM output register (DOA_REG)
+        read = membership_read(
+            m,
+            name,
+            c,
+            i,
+            init,
+            n_sets * mu_width,
+            dense_fields(rom, mu_width),
+            x.as_unsigned(),
+            p.en,
+        )
+        data = p.reg(read, name=f"mu_{name}_q")  # BRAM output register (DOA_REG)
         mu.append(
             [
                 Staged(data[s * mu_width : (s + 1) * mu_width], ROM_STAGE, f"mu_{name}_{s}")
@@ -199,11 +206,11 @@ def build_sparse_front_end(m: Module, p: Pipeline, c, x_ports, sw: SparseWindows
             for d in range(width):
                 value |= int(row[first + d]) << (bb + d * mu_width)
             init.append(value)
-        mem = memory.Memory(shape=unsigned(bb + width * mu_width), depth=rom.shape[0], init=init)
-        m.submodules[f"mu_rom_{name}"] = mem
-        port = mem.read_port(domain="sync", transparent_for=())
-        m.d.comb += [port.addr.eq(x.as_unsigned()), port.en.eq(p.en)]
-        data = p.reg(port.data, name=f"mu_{name}_q")  # BRAM output register (DOA_REG)
+        fields = sparse_fields(sw, i, mu_width)
+        read = membership_read(
+            m, name, c, i, init, bb + width * mu_width, fields, x.as_unsigned(), p.en
+        )
+        data = p.reg(read, name=f"mu_{name}_q")  # BRAM output register (DOA_REG)
         firsts.append(Staged(data[:bb], ROM_STAGE, f"first_{name}"))
         mus.append([data[bb + d * mu_width : bb + (d + 1) * mu_width] for d in range(width)])
     strengths = []

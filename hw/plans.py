@@ -19,6 +19,7 @@ import numpy as np
 __all__ = [
     "ROM_STAGE",
     "FE_LEAD",
+    "MEMBERSHIP_READ_LATENCY",
     "SparseWindows",
     "sparse_windows",
     "strength_groups",
@@ -33,8 +34,15 @@ __all__ = [
     "plan_for",
 ]
 
-#: Stage in which ROM words are valid: address in stage s, BRAM read + output register -> s + 2.
-ROM_STAGE = 2
+#: Clocks from the membership unit's address (and enable) to its data, per
+#: ``membership_unit``: the BRAM's registered read, or the pwl unit's register after its
+#: breakpoint comparators (its multiply-add runs into the front end's output register).
+MEMBERSHIP_READ_LATENCY = {"rom": 1, "pwl": 1}
+
+#: Stage in which ROM words are valid: address in stage s, BRAM read + output register -> s + 2
+#: (the same for the pwl unit: ``MEMBERSHIP_READ_LATENCY`` is 1 for both).
+ROM_STAGE = 1 + MEMBERSHIP_READ_LATENCY["rom"]
+assert MEMBERSHIP_READ_LATENCY["pwl"] == MEMBERSHIP_READ_LATENCY["rom"]
 
 #: Clocks from an accepted input to the first rule step of the centroid front end (membership
 #: BRAM read + its output register); the W buffer is valid ``FE_LEAD + steps + 1`` clocks

@@ -27,6 +27,11 @@ __all__ = [
 ]
 
 ARCHITECTURES = ("centroid", "wavg")
+#: Step 2's unit (docs/fixed-point.md): the membership ROM or the piecewise-linear unit.
+MEMBERSHIP_UNITS = ("rom", "pwl")
+#: Default unit: "rom" while every input is at most this wide, else "pwl" (docs/hardware.md,
+#: "Membership unit": measured cost of both).
+ROM_DEFAULT_MAX_WIDTH = 12
 #: Widest input word: its membership ROM has 2**width rows.
 MAX_INPUT_WIDTH = 20
 MAX_SAMPLES = 65536
@@ -68,6 +73,7 @@ class FixedConfig:
     spec_name: str = ""
     source: str = "<config>"
     source_sha256: str = ""
+    membership_unit: str = "rom"
 
 
 class _Ctx:
@@ -176,7 +182,7 @@ def parse_fixed_config(
     """Validate a parsed TOML document against ``spec`` (structure, formats, spec fit)."""
     ctx = _Ctx(label)
     _table(ctx, "", doc, _TOP_KEYS)
-    fixed = _table(ctx, "fixed", doc.get("fixed", {}), ("name", "architecture"))
+    fixed = _table(ctx, "fixed", doc.get("fixed", {}), ("name", "architecture", "membership_unit"))
     name = fixed.get("name", default_name)
     if not isinstance(name, str) or not name:
         raise ctx.fail("fixed.name", f"expected a non-empty string, got {name!r}")
@@ -293,6 +299,16 @@ def parse_fixed_config(
                         f"{spec.outputs[o].name!r}",
                     )
 
+    unit = fixed.get("membership_unit")
+    if unit is None:
+        widest = max((f.width for f in input_formats), default=0)
+        unit = "rom" if widest <= ROM_DEFAULT_MAX_WIDTH else "pwl"
+    elif unit not in MEMBERSHIP_UNITS:
+        raise ctx.fail(
+            "fixed.membership_unit",
+            f"unknown unit {unit!r} (allowed: {', '.join(MEMBERSHIP_UNITS)})",
+        )
+
     return FixedConfig(
         name=name,
         architecture=arch,
@@ -308,6 +324,7 @@ def parse_fixed_config(
         spec_name=spec.name,
         source=label,
         source_sha256=sha256,
+        membership_unit=unit,
     )
 
 

@@ -23,6 +23,7 @@ from octofuzz.golden.fixed.exact_shapes import (
     membership_table,
     set_centroid_exact,
 )
+from octofuzz.golden.fixed.pwl import PwlTable, build_pwl_table, pwl_rows
 from octofuzz.golden.fixed.rounding import shift_right_round
 from octofuzz.golden.qformat import QFormat, round_fraction
 from octofuzz.golden.spec import FisSpec
@@ -72,6 +73,12 @@ class FixedConstants:
     denominator_bits: int
     numerator_bound: tuple[int, ...]
     denominator_bound: int
+    #: step 2's unit: "rom" (``membership_rom`` is the table) or "pwl" (``membership_pwl``
+    #: per input and set; ``membership_rom`` then holds the pwl values at every word and
+    #: ``membership_rom_exact`` the ROM a "rom" unit would hold, for the approximation error)
+    membership_unit: str = "rom"
+    membership_pwl: tuple[tuple[PwlTable, ...], ...] = ()
+    membership_rom_exact: tuple[np.ndarray, ...] = ()
 
     @property
     def n_rules(self) -> int:
@@ -133,8 +140,18 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
     one_s = 1 << sfmt.frac_bits
 
     roms, in_lo, in_hi = [], [], []
+    pwl, exact_roms = [], []
+    unit = getattr(config, "membership_unit", "rom")
     for var, fmt in zip(spec.inputs, config.input_formats, strict=True):
         rom, lo, hi = _membership_rom(var, fmt, mfmt, modes.constants)
+        if unit == "pwl":
+            tables = tuple(
+                build_pwl_table(fs, var, fmt, mfmt, modes.constants, rom[:, s])
+                for s, fs in enumerate(var.sets)
+            )
+            pwl.append(tables)
+            exact_roms.append(rom)
+            rom = pwl_rows(tables, fmt)
         roms.append(rom)
         in_lo.append(lo)
         in_hi.append(hi)
@@ -218,7 +235,7 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
             f"spec {spec.name!r} (needs {need_num}, signed)"
         )
 
-    for arr in (*roms, ante, cons, *centroid_raw, *sample_raw, *sample_mu):
+    for arr in (*roms, *exact_roms, ante, cons, *centroid_raw, *sample_raw, *sample_mu):
         arr.setflags(write=False)
     return FixedConstants(
         architecture=config.architecture,
@@ -250,6 +267,9 @@ def _build(spec: FisSpec, config: FixedConfig) -> FixedConstants:
         denominator_bits=config.denominator_bits,
         numerator_bound=tuple(num_bound),
         denominator_bound=den_bound,
+        membership_unit=unit,
+        membership_pwl=tuple(pwl),
+        membership_rom_exact=tuple(exact_roms),
     )
 
 

@@ -15,6 +15,7 @@ import numpy as np
 
 from octofuzz.golden.fixed.centroid_tables import CentroidSums, implication
 from octofuzz.golden.fixed.constants import FixedConstants, build_constants
+from octofuzz.golden.fixed.pwl import evaluate_pwl, membership_rows
 from octofuzz.golden.fixed.rounding import divide_round, shift_right_round
 
 __all__ = ["FixedResult", "FixedModel"]
@@ -44,7 +45,7 @@ class FixedModel:
             np.ascontiguousarray(
                 np.concatenate([rom, np.full((rom.shape[0], 1), one_m, np.int64)], axis=1).T
             )
-            for rom in c.membership_rom
+            for rom in (membership_rows(c, i) for i in range(len(c.input_names)))
         ]
         self._shift = c.membership_format.frac_bits - c.strength_format.frac_bits
         self._centroid_sums = None
@@ -227,6 +228,9 @@ class FixedModel:
         saturated = x_sat != x
         mu = []  # step 2 (the ROM row of the clamped word)
         for i, rom in enumerate(c.membership_rom):
+            if c.membership_unit == "pwl":  # the segments at the raw word (no ROM, no clamp)
+                mu.append(np.stack([evaluate_pwl(t, x[:, i]) for t in c.membership_pwl[i]], 1))
+                continue
             mu.append(rom[c.input_formats[i].to_address(x_sat[:, i])])
         w = np.zeros((n, c.n_rules), dtype=np.int64)
         for r in range(c.n_rules):  # steps 3-4

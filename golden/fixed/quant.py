@@ -15,6 +15,7 @@ import numpy as np
 
 from octofuzz.golden.errors import UserError
 from octofuzz.golden.fixed.evaluate import evaluate_fixed, model_for
+from octofuzz.golden.fixed.pwl import approximation_error
 from octofuzz.golden.memory import require_grid_memory
 from octofuzz.golden.reference import infer
 from octofuzz.golden.spec import FisSpec
@@ -64,6 +65,10 @@ class QuantReport:
     n_points: int
     point: dict[str, float]
     outputs: tuple[OutputError, ...]
+    #: step 2's unit; for "pwl", per segment-table set ``(input, set, shape, max |pwl - ROM|
+    #: in membership LSBs)`` (the exact shapes are 0 by construction and not listed)
+    membership_unit: str = "rom"
+    pwl_errors: tuple[tuple[str, str, str, int], ...] = ()
 
     @property
     def worst_pct(self) -> float:
@@ -137,6 +142,13 @@ def quant_errors(
             )
         )
     c = model.constants
+    pwl_errors = []
+    if c.membership_unit == "pwl":
+        for i, var in enumerate(spec.inputs):
+            errs = approximation_error(c, i)
+            for s, (fs, table) in enumerate(zip(var.sets, c.membership_pwl[i], strict=True)):
+                if not table.exact:
+                    pwl_errors.append((var.name, fs.name, fs.shape, int(errs[s])))
     return QuantReport(
         spec_name=spec.name,
         config_name=c.config_name,
@@ -145,6 +157,8 @@ def quant_errors(
         n_points=int(x.shape[0]),
         point=point,
         outputs=tuple(outputs),
+        membership_unit=c.membership_unit,
+        pwl_errors=tuple(pwl_errors),
     )
 
 
@@ -169,6 +183,15 @@ def format_report(report: QuantReport, bound_pct: float | None = None) -> str:
             f"{o.point_float:10.4f} {o.point_error:9.4f} {o.pct(abs(o.point_error)):7.3f}"
         )
     lines.append("")
+    if report.membership_unit == "pwl":
+        if report.pwl_errors:
+            parts = ", ".join(f"{i}.{s} ({shape}) {e}" for i, s, shape, e in report.pwl_errors)
+            lines.append(
+                "membership unit pwl: segment-table sets, max |pwl - ROM| in membership LSBs "
+                f"(included in the errors above): {parts}; triangles/trapezoids exact"
+            )
+        else:
+            lines.append("membership unit pwl: every set exact (equal to the ROM at every word)")
     verdict = f"worst max |error|: {report.worst_pct:.3f} % of range"
     if bound_pct is not None:
         ok = report.worst_pct <= bound_pct
