@@ -599,3 +599,18 @@ def test_cli_sweep_bad_cluster(tmp_path, capsys):
     assert main([*args, "--cluster", "local:0", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.strip() == "octofuzz: error: --cluster local:0: worker count must be in [1, 64]"
+
+
+def test_membership_unit_is_a_sweep_dimension(tmp_path):
+    axis = ex.parse_vary("membership_unit=rom,pwl")
+    assert axis == ex.Axis("membership_unit", ("rom", "pwl"))
+    with pytest.raises(UserError, match="'cordic' is not one of rom, pwl"):
+        ex.parse_vary("membership_unit=rom,cordic")
+    for unit in ("rom", "pwl"):
+        doc = ex.variant_doc(BASE, SPEC, {"membership_unit": unit, "input.width": 10})
+        assert doc["fixed"]["membership_unit"] == unit
+        path = tmp_path / f"{unit}.toml"
+        ex.write_config(path, doc, SPEC)
+        assert load_fixed_config(path, SPEC).membership_unit == unit
+    # not varied: the width decides (rom up to 12 bits, pwl above), as in a hand-written config
+    assert "membership_unit" not in ex.variant_doc(BASE, SPEC, {"input.width": 14})["fixed"]

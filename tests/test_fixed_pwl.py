@@ -260,3 +260,29 @@ def test_exact_fit_is_checked_against_fractions():
     for w in (-25 * 1024, -25 * 1024 + 1, -15 * 1024 - 1, -15 * 1024, -7777, -5 * 1024 - 1):
         want = round_fraction(exact_membership(fs, Fraction(w) * fmt.lsb) * 256, "half-up")
         assert int(evaluate_pwl(t, np.array([w]))[0]) == want
+
+
+def test_every_shape_linear_ones_exact_smooth_ones_close(tmp_path):
+    from pwl_fixtures import MIXED_SPEC
+
+    text = MIXED_SPEC
+    for old, new in (
+        ('N = ["trapezoid", -4, -4, -2.3, 0.1]', 'N = ["z", -3, 0]'),
+        ('Z = ["gaussian", 0.2, 1.1]', 'Z = ["gauss2", -0.5, 0.6, 0.5, 0.9]'),
+        ('P = ["triangle", -0.3, 2.05, 4]', 'P = ["sigmoid", 3, 1.5]'),
+        ('N = ["triangle", -4, -3, 0.7]', 'N = ["linz", -3, 0.3]'),
+        ('Z = ["gbell", 1.3, 2.5, -0.1]', 'Z = ["pi", -2, -0.5, 0.5, 2]'),
+        ('P = ["trapezoid", 0, 1.9, 3.1, 4]', 'P = ["lins", 1, 1]'),  # a step
+    ):
+        assert old in text
+        text = text.replace(old, new)
+    spec_path, config_path = write_mixed(tmp_path, input_fmt="sQ3.8")
+    spec_path.write_text(text)
+    spec = load_spec(str(spec_path))
+    c = build_constants(spec, load_fixed_config(str(config_path), spec))
+    exact = {(i, s) for i in range(2) for s in range(3) if c.membership_pwl[i][s].exact}
+    assert exact == {(1, 0), (1, 2)}  # linz, lins
+    errs = [approximation_error(c, i) for i in range(2)]
+    assert errs[1][0] == errs[1][2] == 0
+    assert c.membership_pwl[1][2].segments <= 3  # the step: two constants
+    assert max(int(e.max()) for e in errs) <= 2

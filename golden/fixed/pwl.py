@@ -11,7 +11,7 @@ segment with ``starts[j] <= x``::
 Words outside the spec range lie in constant segments (``K = 0``) holding the value at the
 range end, so the unit needs no separate clamp.
 
-* triangle, trapezoid, singleton: the segments are the shape's linear pieces between its
+* triangle, trapezoid, singleton, lins, linz: the segments are the shape's linear pieces between its
   parameters, each fitted so that the floor above equals ``membership_rom``'s row for EVERY
   word of the piece (checked here, word by word; a piece that cannot be fitted with
   ``shift <= MAX_SHIFT`` is split in two until it can, so exactness always holds).
@@ -48,7 +48,7 @@ __all__ = [
 
 MEMBERSHIP_UNITS = ("rom", "pwl")
 #: Shapes the pwl unit reproduces bit for bit (their pieces are linear).
-EXACT_SHAPES = ("triangle", "trapezoid", "singleton")
+EXACT_SHAPES = ("triangle", "trapezoid", "singleton", "lins", "linz")
 #: Segment table of the other shapes: at most 2**SEGMENT_BITS segments over the input range.
 SEGMENT_BITS = 6
 #: Largest shift tried for an exact piece (products stay far inside int64 and a DSP48E1's

@@ -188,7 +188,7 @@ def format_report(report: QuantReport, bound_pct: float | None = None) -> str:
             parts = ", ".join(f"{i}.{s} ({shape}) {e}" for i, s, shape, e in report.pwl_errors)
             lines.append(
                 "membership unit pwl: segment-table sets, max |pwl - ROM| in membership LSBs "
-                f"(included in the errors above): {parts}; triangles/trapezoids exact"
+                f"(included in the errors above): {parts}; the linear shapes exact"
             )
         else:
             lines.append("membership unit pwl: every set exact (equal to the ROM at every word)")
