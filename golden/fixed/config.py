@@ -30,6 +30,11 @@ __all__ = [
 ARCHITECTURES = ("centroid", "wavg", "sugeno")
 #: Defuzzifiers of the centroid architecture, on the M-sample aggregate (docs/fixed-point.md).
 CENTROID_DEFUZZERS = ("centroid", "bisector", "mom", "som", "lom")
+#: Step 2's unit (docs/fixed-point.md): the membership ROM or the piecewise-linear unit.
+MEMBERSHIP_UNITS = ("rom", "pwl")
+#: Default unit: "rom" while every input is at most this wide, else "pwl" (docs/hardware.md,
+#: "Membership unit": measured cost of both).
+ROM_DEFAULT_MAX_WIDTH = 12
 #: Widest input word: its membership ROM has 2**width rows.
 MAX_INPUT_WIDTH = 20
 MAX_SAMPLES = 65536
@@ -83,6 +88,7 @@ class FixedConfig:
     source_sha256: str = ""
     #: architecture "sugeno": coefficient format per output (``[sugeno]``, defaults computed)
     coefficient_formats: tuple[QFormat, ...] = ()
+    membership_unit: str = "rom"
 
 
 class _Ctx:
@@ -191,7 +197,7 @@ def parse_fixed_config(
     """Validate a parsed TOML document against ``spec`` (structure, formats, spec fit)."""
     ctx = _Ctx(label)
     _table(ctx, "", doc, _TOP_KEYS)
-    fixed = _table(ctx, "fixed", doc.get("fixed", {}), ("name", "architecture"))
+    fixed = _table(ctx, "fixed", doc.get("fixed", {}), ("name", "architecture", "membership_unit"))
     name = fixed.get("name", default_name)
     if not isinstance(name, str) or not name:
         raise ctx.fail("fixed.name", f"expected a non-empty string, got {name!r}")
@@ -322,6 +328,16 @@ def parse_fixed_config(
                         f"{spec.outputs[o].name!r}",
                     )
 
+    unit = fixed.get("membership_unit")
+    if unit is None:
+        widest = max((f.width for f in input_formats), default=0)
+        unit = "rom" if widest <= ROM_DEFAULT_MAX_WIDTH else "pwl"
+    elif unit not in MEMBERSHIP_UNITS:
+        raise ctx.fail(
+            "fixed.membership_unit",
+            f"unknown unit {unit!r} (allowed: {', '.join(MEMBERSHIP_UNITS)})",
+        )
+
     return FixedConfig(
         name=name,
         architecture=arch,
@@ -338,6 +354,7 @@ def parse_fixed_config(
         source=label,
         source_sha256=sha256,
         coefficient_formats=coefficient_formats,
+        membership_unit=unit,
     )
 
 
