@@ -26,12 +26,14 @@ from octofuzz.sim.fuzzy_vectors import exhaustive_chunks  # noqa: E402
 pytestmark = pytest.mark.sim
 
 #: (implication, aggregation, defuzz): every option at least once
+#: the whole 8-bit space here only for what the operator matrix (tests/test_fuzzy_matrix.py,
+#: octofuzz.sim.fuzzy_matrix: every defuzzifier with both implications and aggregations)
+#: does not build: the tiny spec's dense front end under prod / sum, and the bisector's
+#: two-pass engine at 16 samples / 2 lanes (also through the cocotb benches below). The
+#: other four cores of the first pass (min/sum/centroid, prod/sum/mom, prod/max/som,
+#: min/sum/lom) passed here and are covered by the matrix.
 CORES = [
-    ("min", "sum", "centroid"),
     ("prod", "sum", "centroid"),
-    ("prod", "sum", "mom"),
-    ("prod", "max", "som"),
-    ("min", "sum", "lom"),
     ("min", "max", "bisector"),
 ]
 

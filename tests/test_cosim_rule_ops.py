@@ -60,8 +60,8 @@ def _planted(c, prod_only: bool):
         # both connectives through the shared product (prod AND / probor), then the weight:
         # the folded front end's longest combination (4 stages)
         pytest.param("centroid", "prod", "probor", False, marks=pytest.mark.xdist_group("opp-c")),
-        pytest.param("wavg", "prod", "max", True, marks=pytest.mark.xdist_group("prod-w")),
-        pytest.param("centroid", "prod", "max", True, marks=pytest.mark.xdist_group("prod-c")),
+        # prod AND alone on either architecture passed here and is covered by the operator
+        # matrix (wavg-prod-plain, c-prod-*-plain in tests/test_fuzzy_matrix.py)
     ],
 )
 def test_rule_front_end_whole_8bit_space_and_planted_lsb(arch, and_method, or_method, prod_only):

@@ -36,7 +36,8 @@ def _constants(tmp_path, name):
 @pytest.mark.parametrize(
     "name",
     [
-        pytest.param("sug0", marks=pytest.mark.xdist_group("cosim-sug0")),
+        # sug0 (zero order wtaver) passed here and is covered by the operator matrix's
+        # Sugeno cores (tests/test_fuzzy_matrix.py); sug1's build is shared with the CLI test
         pytest.param("sug1", marks=pytest.mark.xdist_group("cosim-sug1")),
         pytest.param("sug1sum", marks=pytest.mark.xdist_group("cosim-sug1sum")),
         pytest.param("sug1b", marks=pytest.mark.xdist_group("cosim-sug1b")),
