@@ -97,7 +97,6 @@ class FixedConstants:
     linear_bits: tuple[int, ...] = ()  # its width, sign included (0: no linear set)
     level_bound: tuple[int, ...] = ()  # max |z| over the sets (output fmt)
 
-
     #: step 2's unit: "rom" (``membership_rom`` is the table) or "pwl" (``membership_pwl``
     #: per input and set; ``membership_rom`` then holds the pwl values at every word and
     #: ``membership_rom_exact`` the ROM a "rom" unit would hold, for the approximation error)
