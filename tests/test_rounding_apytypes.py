@@ -16,7 +16,7 @@ import apytypes
 import numpy as np
 import pytest
 
-from octofuzz.golden.fixed.rounding import shift_right_round
+from octofuzz.golden.fixed.rounding import divide_round, shift_right_round
 from octofuzz.golden.qformat import QFormat, round_fraction
 
 Q = apytypes.QuantizationMode
@@ -74,3 +74,48 @@ def test_qformat_quantisation_agrees_with_apytypes(mode):
     np.testing.assert_array_equal(np.array(ours), theirs[::step])
     ties = (picked % 64) == 32
     assert ties.sum() > 100
+
+
+def _apy_divide(num: np.ndarray, den: np.ndarray, mode: str) -> np.ndarray:
+    """``num / den`` by apytypes: the quotient of two APyFixed arrays (``K + 17``-bit
+    fractional dividend: the quotient gets 55 fractional bits, apytypes truncating toward
+    zero beyond them), then a cast to an integer with ``mode``. A non-tie quotient is at
+    least ``1 / (2 den) > 2**-17`` from the nearest tie, far more than the truncation, so
+    the cast is the only rounding that matters."""
+    nb, db, k = 32, 17, 20
+    scaled = [(int(v) << (k + db)) & ((1 << (nb + 1 + k + db)) - 1) for v in num.tolist()]
+    a = apytypes.APyFixedArray(scaled, int_bits=nb + 1, frac_bits=k + db)
+    b = apytypes.APyFixedArray([int(v) for v in den.tolist()], int_bits=db + 1, frac_bits=0)
+    q = (a / b).cast(int_bits=nb + 2, frac_bits=0, quantization=MODES[mode])
+    w = nb + 2
+    bits = [int(v) for v in np.array(q.to_bits(), dtype=object).reshape(-1)]
+    return np.array([v - (1 << w) if v >= 1 << (w - 1) else v for v in bits], dtype=np.int64)
+
+
+def _division_cases():
+    rng = np.random.default_rng(5)
+    n = 20_000
+    den = rng.integers(1, 1 << 15, n)
+    num = rng.integers(-(1 << 30), 1 << 30, n)
+    even = 2 * rng.integers(1, 1 << 14, n // 4)
+    halves = rng.integers(-(1 << 12), 1 << 12, n // 4)
+    ties = (2 * halves + 1) * even // 2  # exactly (q + 1/2) * den
+    return np.concatenate([num, ties]), np.concatenate([den, even]), n
+
+
+@pytest.mark.parametrize("mode", list(MODES))
+def test_divide_round_agrees_with_apytypes(mode):
+    """The final division of both architectures (and Sugeno wtaver, mom): 20,000 random
+    signed numerators over 15-bit denominators and 5,000 exact ties, both signs."""
+    num, den, n = _division_cases()
+    assert (2 * (np.abs(num[n:]) % den[n:]) == den[n:]).all()  # the ties are ties
+    assert (divide_round(num, den, mode) == _apy_divide(num, den, mode)).all()
+
+
+def test_the_division_oracle_tells_the_modes_apart():
+    num, den, n = _division_cases()
+    tie_num, tie_den = num[n:], den[n:]
+    up, even, trunc = (
+        _apy_divide(tie_num, tie_den, m) for m in ("half-up", "half-even", "truncate")
+    )
+    assert (up != even).sum() > 1000 and (up != trunc).all()
