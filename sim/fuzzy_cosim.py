@@ -221,9 +221,14 @@ def harness_executable(dut: FuzzyDut, *, build_root: Path | str | None = None) -
 def harness_workaround_flags(constants) -> tuple[str, ...]:
     """Verilator 5.048's optimiser gave wrong outputs on cores with the general rule front
     end (prod AND / OR / NOT / weights, ``hw/rule_ops.py``) where -O0 and Amaranth's own
-    simulator agree with the golden model (docs/cosim.md: 48 of 256 at -O3 on one, 356 of
-    512 at -O1..-O3 with -fno-dfg-peephole on another; not root-caused). Those cores are
-    verilated at -O0; the plain min-AND cores (the paper's) keep -O3."""
+    simulator agree with the golden model. Root cause (2026-12-21): a Verilator bug, not X in
+    our RTL (the results do not move with --x-assign/--x-initial 0/unique/fast, and every
+    table read is in range): ``|{4'h8 >> s, 5'h13 >> s}`` (1-bit wires, the folded front
+    end's per-step constant bit tables) is compiled at -O1..-O3 as ``1 & (0xb >> s)``, the
+    merged constant cut to the narrower operand's width; minimal reproducer in
+    ``tests/data/verilator_bug/``. Those cores are verilated at -O0; the plain min-AND cores
+    (the paper's) keep -O3. Sugeno cores (same front end) measured right at -O3 on the
+    ``fuzzy_matrix`` sugeno set, so they keep -O3."""
     from octofuzz.hw.plans import general_front_end
 
     if getattr(constants, "architecture", None) in ("wavg", "centroid") and general_front_end(
