@@ -90,7 +90,7 @@ verify-exhaustive: $(STAMP)
 ## make verify-matrix: every operator combination (140 small cores: AND x implication x
 ## aggregation x defuzzifier, OR / NOT / weights, wavg, Sugeno; 8-bit exhaustive and 12-bit
 ## random) spec -> fixed -> RTL -> cosim, a planted one-LSB constant caught in each; the
-## short set of 18 runs in make test (tests/test_fuzzy_matrix.py)
+## short set of 14 runs in make test (tests/test_fuzzy_matrix.py)
 verify-matrix: $(STAMP)
 	$(BIN)/python -m octofuzz.sim.fuzzy_matrix --jobs 2 --out build/matrix
 

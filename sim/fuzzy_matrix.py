@@ -95,10 +95,13 @@ class CaseResult:
     emit_seconds: float
     cosim_seconds: float
     first_mismatch: str = ""
+    #: rows of the planted run whose golden outputs the plant changes: each must mismatch
+    planted_expected: int = 0
 
     @property
     def passed(self) -> bool:
-        return self.mismatches == 0 and self.planted_mismatches > 0
+        planted = self.planted_mismatches == self.planted_expected > 0
+        return self.mismatches == 0 and planted
 
 
 # -- the matrix ------------------------------------------------------------------------
@@ -120,26 +123,27 @@ def full_matrix(widths=(8, 12)) -> list[Case]:
 
 
 def short_matrix() -> list[Case]:
-    """The ``make test`` set: 16 cores at 8-bit inputs plus 2 at the production width.
+    """The ``make test`` set: 12 cores at 8-bit inputs plus 2 at the production width.
 
-    Centroid: a pairwise covering array of AND (2) x implication (2) x aggregation (2) x
-    defuzzifier (5) in 10 cores (every defuzzifier meets both values of each other
-    factor; every pair of the three two-valued factors occurs), the rule variants spread
-    over them; wavg with both ANDs and the mixed rule set; Sugeno of both orders and both
-    defuzzifiers; one centroid and one Sugeno core at 12-bit inputs (random vectors)."""
-    # rows: (and, implication, aggregation); each defuzzifier takes two complementary rows
-    rows = [("min", "min", "max"), ("prod", "prod", "sum"), ("min", "prod", "sum"),
-            ("prod", "min", "max"), ("min", "min", "sum"), ("prod", "prod", "max"),
-            ("min", "prod", "max"), ("prod", "min", "sum"), ("min", "min", "max"),
-            ("prod", "prod", "sum")]  # fmt: skip
-    variants = ["plain", "or-max", "plain", "not", "weights", "plain", "or-probor", "mixed",
-                "plain", "plain"]  # fmt: skip
-    cases = []
-    for k, ((a, i, g), r) in enumerate(zip(rows, variants, strict=True)):
-        cases.append(Case("centroid", a, i, g, DEFUZZIFIERS[k // 2], r))
+    Centroid: six cores, every defuzzifier at least once, every pair of values of the three
+    two-valued factors (AND x implication, AND x aggregation, implication x aggregation)
+    at least once, each rule variant once (``mixed``: prod AND, probor, NOT and weights
+    together, the folded front end's longest combination); wavg with both ANDs (the
+    ``mixed`` rules on prod); Sugeno of both orders and both defuzzifiers; one centroid and
+    one Sugeno core at 12-bit inputs (random vectors). Every defuzzifier against every other
+    factor is :func:`full_matrix` (``make verify-matrix``)."""
+    centroid = [
+        ("min", "min", "max", "centroid", "plain"),
+        ("prod", "prod", "sum", "bisector", "or-max"),
+        ("min", "prod", "sum", "mom", "not"),
+        ("prod", "min", "max", "som", "or-probor"),
+        ("min", "min", "sum", "lom", "weights"),
+        ("prod", "prod", "max", "centroid", "mixed"),
+    ]
+    cases = [Case("centroid", a, i, g, d, r) for a, i, g, d, r in centroid]
     cases += [
-        Case("wavg", "min", rules="mixed"),
-        Case("wavg", "prod", rules="plain"),
+        Case("wavg", "min", rules="plain"),
+        Case("wavg", "prod", rules="mixed"),
         Case("sugeno", "min", defuzz="wtaver", order=0, rules="plain"),
         Case("sugeno", "prod", defuzz="wtaver", order=1, rules="mixed"),
         Case("sugeno", "min", defuzz="wtsum", order=0, rules="weights"),
@@ -178,7 +182,7 @@ def _rule_rows(variant: str) -> tuple[list[str], list[list]]:
 def spec_text(case: Case) -> str:
     """The spec of ``case`` as TOML (``docs/spec-format.md``)."""
     sugeno = case.architecture == "sugeno"
-    or_method = "probor" if case.rules == "or-probor" else "max"
+    or_method = "probor" if case.rules in ("or-probor", "mixed") else "max"
     head = [
         "[fis]",
         f'name = "{case.name}"',
@@ -291,7 +295,7 @@ def _vectors(case: Case, constants) -> list[np.ndarray]:
     return [random_raw(constants.input_formats, RANDOM_COUNT, seed=17)]
 
 
-def observable_plant(constants, x: np.ndarray):
+def observable_plant(constants, x: np.ndarray) -> tuple:
     """A golden model with ONE output constant one LSB off, chosen so that the golden
     outputs on ``x`` change (a plant no vector can see would prove nothing about the
     cosim): :func:`octofuzz.sim.fuzzy_cosim.planted_constants` first, then each sample
@@ -317,8 +321,9 @@ def observable_plant(constants, x: np.ndarray):
 
     for planted in candidates():
         model = FixedModel(planted)
-        if (model.infer_raw(x).outputs_raw != reference).any():
-            return model
+        changed = (model.infer_raw(x).outputs_raw != reference).any(axis=1)
+        if changed.any():
+            return model, np.flatnonzero(changed)
     raise AssertionError(f"{constants.config_name}: no one-LSB plant changes an output")
 
 
@@ -339,13 +344,19 @@ def run_case(case: Case, folder: Path | str, *, build_root: Path | str | None = 
     report = harness_check(
         dut, [x], idle_pct=10, backpressure_pct=10, seed=5, build_root=build_root
     )
-    planted = harness_check(dut, [x], model=observable_plant(constants, x), build_root=build_root)
+    # the planted golden against the same core, on (at most 4096 of) the rows it changes
+    # plus as many others: every changed row must be reported
+    model, rows = observable_plant(constants, x)
+    pick = np.union1d(rows[:4096], np.arange(min(len(x), 4096)))
+    planted = harness_check(dut, [x[pick]], model=model, build_root=build_root)
+    planted_expected = int(np.isin(pick, rows).sum())
     first = report.first[0].describe() if report.first else ""
     return CaseResult(
         name=case.name,
         vectors=report.count,
         mismatches=report.mismatches,
         planted_mismatches=planted.mismatches,
+        planted_expected=planted_expected,
         latency=dut.latency,
         ii=dut.ii,
         emit_seconds=round(t1 - t0, 2),
@@ -390,7 +401,7 @@ def main(argv=None) -> int:
             status = "ok" if r.passed else "FAIL"
             print(
                 f"[{k}/{len(cases)}] {status:4} {r.name:44} vectors {r.vectors:6} "
-                f"mismatches {r.mismatches} planted {r.planted_mismatches} "
+                f"mismatches {r.mismatches} planted {r.planted_mismatches}/{r.planted_expected} "
                 f"latency {r.latency} II {r.ii} ({r.emit_seconds + r.cosim_seconds:.0f} s)"
                 + (f"\n    {r.first_mismatch.splitlines()[0]}" if r.first_mismatch else ""),
                 flush=True,

@@ -55,8 +55,10 @@ def _planted(c, prod_only: bool):
 @pytest.mark.parametrize(
     ("arch", "and_method", "or_method", "prod_only"),
     [
-        pytest.param("wavg", "prod", "probor", False, marks=pytest.mark.xdist_group("ops-w")),
-        pytest.param("centroid", "min", "max", False, marks=pytest.mark.xdist_group("ops-c")),
+        # wavg prod AND + probor + NOT + weights and centroid min AND + max + NOT + weights
+        # passed here in the first pass and are covered by the operator matrix
+        # (wavg-prod-mixed, c-min-*-not / -weights in tests/test_fuzzy_matrix.py); this one
+        # stays for its planted rule weight (the matrix plants output constants)
         # both connectives through the shared product (prod AND / probor), then the weight:
         # the folded front end's longest combination (4 stages)
         pytest.param("centroid", "prod", "probor", False, marks=pytest.mark.xdist_group("opp-c")),

@@ -43,18 +43,19 @@ def test_names_are_unique_and_the_full_matrix_has_every_combination():
         assert {c.rules for c in full if c.architecture == arch} == set(RULE_SETS)
 
 
-def test_short_matrix_is_a_pairwise_covering_of_the_centroid_factors():
+def test_short_matrix_covers_what_its_docstring_says():
     cases = [c for c in short_matrix() if c.architecture == "centroid" and c.width == 8]
+    assert {c.defuzz for c in cases} == set(DEFUZZIFIERS)
     factors = [
         [c.and_method for c in cases],
         [c.implication for c in cases],
         [c.aggregation for c in cases],
-        [c.defuzz for c in cases],
     ]
-    values = [ANDS, IMPLICATIONS, AGGREGATIONS, DEFUZZIFIERS]
+    values = [ANDS, IMPLICATIONS, AGGREGATIONS]
     for (fa, va), (fb, vb) in itertools.combinations(zip(factors, values, strict=True), 2):
         seen = set(zip(fa, fb, strict=True))
         assert seen == set(itertools.product(va, vb))
+    assert {c.rules for c in cases} == set(RULE_SETS)
     short = short_matrix()
     assert {c.rules for c in short} == set(RULE_SETS)
     assert {(c.order, c.defuzz) for c in short if c.architecture == "sugeno"} == set(
@@ -84,7 +85,7 @@ def test_every_spec_loads_and_says_what_its_name_says(case, tmp_path):
         "mixed": (3, 2, 3),
     }[case.rules]
     assert (ors, nots, weighted) == want
-    if case.rules == "or-probor":
+    if case.rules in ("or-probor", "mixed"):
         assert spec.or_method == "probor"
     if case.architecture == "sugeno":
         kinds = {s.shape for s in spec.outputs[0].sets}
@@ -110,4 +111,4 @@ def test_short_matrix_case_cosimulates_bit_exact(case: Case, tmp_path):
     expected = 65536 if case.width == 8 else 20_000
     assert result.vectors == expected
     assert result.mismatches == 0, result.first_mismatch
-    assert result.planted_mismatches > 0
+    assert result.planted_mismatches == result.planted_expected > 0
