@@ -25,7 +25,9 @@ from octofuzz.golden.spec_loader import load_spec
 TOL = 1e-4  # of each output's range
 
 
-def _oracle_mf(fs: FuzzySet, x: np.ndarray) -> np.ndarray:
+def oracle_mf(fs: FuzzySet, x: np.ndarray) -> np.ndarray:
+    """Membership of ``fs`` at ``x`` by scikit-fuzzy (MATLAB's formula for lins, and the
+    singleton by definition); also the rules oracle's (tests/test_reference_oracle_rules.py)."""
     p = fs.params
     if fs.shape == "triangle":
         return fuzz.trimf(x, list(p))
@@ -35,12 +37,26 @@ def _oracle_mf(fs: FuzzySet, x: np.ndarray) -> np.ndarray:
         return fuzz.gaussmf(x, *p)
     if fs.shape == "gbell":
         return fuzz.gbellmf(x, *p)
-    return (x == p[0]).astype(float)  # singleton input
+    if fs.shape == "sigmoid":
+        return fuzz.sigmf(x, p[1], p[0])
+    if fs.shape == "psigmoid":
+        return fuzz.psigmf(x, p[1], p[0], p[3], p[2])
+    if fs.shape == "s":
+        return fuzz.smf(x, *p)
+    if fs.shape == "z":
+        return fuzz.zmf(x, *p)
+    if fs.shape == "pi":
+        return fuzz.pimf(x, *p)
+    if fs.shape == "lins":  # MATLAB linsmf (a < b here)
+        return np.clip((x - p[0]) / (p[1] - p[0]), 0, 1)
+    if fs.shape == "singleton":
+        return (x == p[0]).astype(float)
+    raise AssertionError(fs.shape)
 
 
-def _oracle_output_mf(fs: FuzzySet, var: Variable, grid: np.ndarray) -> np.ndarray:
+def oracle_output_mf(fs: FuzzySet, grid: np.ndarray) -> np.ndarray:
     if fs.shape != "singleton":
-        return _oracle_mf(fs, grid)
+        return oracle_mf(fs, grid)
     y = np.zeros(grid.size)  # convention: on the nearest sample, lower one on a tie
     d = np.abs(grid - fs.params[0])
     y[np.flatnonzero(d == d.min())[0]] = 1.0
@@ -66,7 +82,7 @@ def oracle(spec: FisSpec, x: np.ndarray):
         for i, s in enumerate(rule.antecedents):
             if s is None:
                 continue
-            mu = _oracle_mf(spec.inputs[i].sets[s], xc[:, i])
+            mu = oracle_mf(spec.inputs[i].sets[s], xc[:, i])
             if spec.and_method == "min":
                 strengths[:, r] = np.fmin(strengths[:, r], mu)
             else:
@@ -75,7 +91,7 @@ def oracle(spec: FisSpec, x: np.ndarray):
     empty = np.zeros((n, len(spec.outputs)), dtype=bool)
     for j, var in enumerate(spec.outputs):
         grid = np.linspace(var.lo, var.hi, spec.resolution)
-        mfs = [_oracle_output_mf(fs, var, grid) for fs in var.sets]
+        mfs = [oracle_output_mf(fs, grid) for fs in var.sets]
         for row in range(n):
             agg = np.zeros(grid.size)
             for r, rule in enumerate(spec.rules):

@@ -14,49 +14,13 @@ import dataclasses
 import numpy as np
 import pytest
 import skfuzzy as fuzz
-from test_reference_oracle import METHODS, random_inputs, random_spec
+from test_reference_oracle import METHODS, oracle_mf, oracle_output_mf, random_inputs, random_spec
 
 from octofuzz.golden.reference import fast_path_applies, infer
 from octofuzz.golden.spec import FuzzySet
 from octofuzz.golden.spec_loader import validate_spec
 
 TOL = 1e-4
-
-
-def _mf(fs: FuzzySet, x: np.ndarray) -> np.ndarray:
-    p = fs.params
-    if fs.shape == "triangle":
-        return fuzz.trimf(x, list(p))
-    if fs.shape == "trapezoid":
-        return fuzz.trapmf(x, list(p))
-    if fs.shape == "gaussian":
-        return fuzz.gaussmf(x, *p)
-    if fs.shape == "gbell":
-        return fuzz.gbellmf(x, *p)
-    if fs.shape == "sigmoid":
-        return fuzz.sigmf(x, p[1], p[0])
-    if fs.shape == "psigmoid":
-        return fuzz.psigmf(x, p[1], p[0], p[3], p[2])
-    if fs.shape == "s":
-        return fuzz.smf(x, *p)
-    if fs.shape == "z":
-        return fuzz.zmf(x, *p)
-    if fs.shape == "pi":
-        return fuzz.pimf(x, *p)
-    if fs.shape == "lins":  # MATLAB linsmf (a < b here)
-        return np.clip((x - p[0]) / (p[1] - p[0]), 0, 1)
-    if fs.shape == "singleton":
-        return (x == p[0]).astype(float)
-    raise AssertionError(fs.shape)
-
-
-def _output_mf(fs, grid):
-    if fs.shape != "singleton":
-        return _mf(fs, grid)
-    y = np.zeros(grid.size)
-    d = np.abs(grid - fs.params[0])
-    y[np.flatnonzero(d == d.min())[0]] = 1.0
-    return y
 
 
 def oracle(spec, x):
@@ -70,7 +34,7 @@ def oracle(spec, x):
         for i, (s, neg) in enumerate(zip(rule.antecedents, rule.negated, strict=True)):
             if s is None:
                 continue
-            mu = _mf(spec.inputs[i].sets[s], xc[:, i])
+            mu = oracle_mf(spec.inputs[i].sets[s], xc[:, i])
             mu = 1.0 - mu if neg else mu
             if acc is None:
                 acc = mu
@@ -82,7 +46,7 @@ def oracle(spec, x):
     expected = np.full((n, len(spec.outputs)), np.nan)
     for j, var in enumerate(spec.outputs):
         grid = np.linspace(var.lo, var.hi, spec.resolution)
-        mfs = [_output_mf(fs, grid) for fs in var.sets]
+        mfs = [oracle_output_mf(fs, grid) for fs in var.sets]
         for row in range(n):
             agg = np.zeros(grid.size)
             for r, rule in enumerate(spec.rules):
