@@ -15,7 +15,8 @@ Every number comes from :class:`octofuzz.golden.fixed.FixedConstants`; nothing i
 
 from __future__ import annotations
 
-from amaranth.hdl import Const, Module, Mux, Value, signed, unsigned
+from amaranth.hdl import Const, Module, Mux, Signal, Value, signed, unsigned
+from amaranth.lib import wiring
 from amaranth.lib.wiring import Signature
 
 from octofuzz.golden.errors import ConfigError
@@ -28,6 +29,7 @@ from octofuzz.hw.rule_ops import combine_terms, negate
 
 __all__ = [
     "ROM_STAGE",
+    "drive_skid_valid",
     "shape_of",
     "stream_signature",
     "check_supported",
@@ -53,6 +55,20 @@ def stream_signature(c) -> Signature:
     payload = the raw output words, ``<input>_saturated`` per input, ``no_rule_fired``);
     both payloads are :func:`octofuzz.hw.payload.fuzzy_payload_layouts` (fields LSB first)."""
     return stream_core_signature(*fuzzy_payload_layouts(c))
+
+
+def drive_skid_valid(m: Module, en, valid_in, stages: int, skid, o) -> None:
+    """The one-inference-per-clock cores' valid path: ``valid_in`` delayed by ``stages``
+    registers (``valid_s1`` ...) that advance with ``en``, into the output skid buffer,
+    whose output stream is connected to the core's ``o`` port."""
+    valid = valid_in
+    for k in range(stages):
+        nxt = Signal(name=f"valid_s{k + 1}")
+        with m.If(en):
+            m.d.sync += nxt.eq(valid)
+        valid = nxt
+    m.d.comb += skid.i.valid.eq(valid)
+    wiring.connect(m, skid.o, wiring.flipped(o))
 
 
 def check_supported(c) -> None:

@@ -23,7 +23,7 @@ buffer).
 
 from __future__ import annotations
 
-from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, signed, unsigned
+from amaranth.hdl import Cat, Const, Module, Mux, Value, signed, unsigned
 from amaranth.lib import wiring
 
 from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
@@ -31,6 +31,7 @@ from octofuzz.hw.divider import divide_pipelined
 from octofuzz.hw.fuzzy_common import (
     build_front_end,
     check_supported,
+    drive_skid_valid,
     round_shift,
     shape_of,
     stream_signature,
@@ -190,14 +191,7 @@ class FuzzySugenoCore(wiring.Component):
         for i, name in enumerate(c.input_names):
             m.d.comb += result[saturated_name(name)].eq(p.at(sat[i], last))
         m.d.comb += result[NO_RULE_FIRED].eq(p.at(flag, last))
-        valid = self.i.valid
-        for k in range(last):
-            nxt = Signal(name=f"valid_s{k + 1}")
-            with m.If(en):
-                m.d.sync += nxt.eq(valid)
-            valid = nxt
-        m.d.comb += skid.i.valid.eq(valid)
-        wiring.connect(m, skid.o, wiring.flipped(self.o))
+        drive_skid_valid(m, en, self.i.valid, last, skid, self.o)
         if last != plan.last or last + 1 != plan.latency:
             raise AssertionError(f"sugeno core: built latency {last + 1}, plan {plan.latency}")
         return m

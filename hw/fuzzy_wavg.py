@@ -25,7 +25,7 @@ Synchronous reset clears the valid bits only.
 
 from __future__ import annotations
 
-from amaranth.hdl import Cat, Const, Module, Mux, Signal, Value, unsigned
+from amaranth.hdl import Cat, Const, Module, Mux, Value, unsigned
 from amaranth.lib import memory, wiring
 
 from octofuzz.golden.names import NO_RULE_FIRED, saturated_name
@@ -34,6 +34,7 @@ from octofuzz.hw.fuzzy_common import (
     build_front_end,
     build_sparse_front_end,
     check_supported,
+    drive_skid_valid,
     finish_output,
     stream_signature,
 )
@@ -111,14 +112,7 @@ class FuzzyWavgCore(wiring.Component):
             den, nums, sat = self._dense_sums(m, p, x)
         quotients = self._quotients(p, den, nums)
         last = self._outputs(m, p, skid.i.payload, den, quotients, sat)
-        valid = self.i.valid
-        for k in range(last):
-            nxt = Signal(name=f"valid_s{k + 1}")
-            with m.If(en):
-                m.d.sync += nxt.eq(valid)
-            valid = nxt
-        m.d.comb += skid.i.valid.eq(valid)
-        wiring.connect(m, skid.o, wiring.flipped(self.o))
+        drive_skid_valid(m, en, self.i.valid, last, skid, self.o)
         if last + 1 != plan.latency:  # + the skid buffer's output register
             raise AssertionError(f"wavg core: built latency {last + 1}, plan {plan.latency}")
 
