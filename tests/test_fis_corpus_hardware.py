@@ -11,6 +11,8 @@ with 32 samples for Mamdani systems.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 from amaranth.hdl import Fragment
@@ -66,6 +68,7 @@ def corpus_config(spec):
             widths[what] += 1
 
 
+@functools.cache  # _pick and the tests ask for the same files: build each model once
 def _constants(name: str):
     spec = load_spec(str(DATA / name))
     return spec, build_constants(spec, corpus_config(spec))
